@@ -1,0 +1,1 @@
+# bench/: see README.md in this folder; code lands with its issue.

@@ -1,0 +1,1 @@
+# sim/: see README.md in this folder; code lands with its issue.
