@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -92,39 +93,62 @@ struct Loader {
   }
 };
 
-// Ground projection of one collision shape, as points for the hull.
-void project_shape(const Loader& L, const urdf::Link& link, const urdf::Collision& c, const Iso& T_vehicle_link,
-                   std::vector<Eigen::Vector2d>& out) {
-  const Iso T = T_vehicle_link * to_iso(c.origin);
-  const auto add = [&](const Eigen::Vector3d& p) { out.push_back((T * p).head<2>()); };
-  constexpr int kRing = 72;
+// Converts a urdfdom collision element; only primitives are supported.
+CollisionShape to_shape(const Loader& L, const urdf::Link& link, const urdf::Collision& c) {
+  CollisionShape s;
+  s.T_link_shape = to_iso(c.origin);
   switch (c.geometry->type) {
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(*c.geometry);
-      for (int i = 0; i < 8; ++i) {
-        add({(i & 1 ? 0.5 : -0.5) * b.dim.x, (i & 2 ? 0.5 : -0.5) * b.dim.y, (i & 4 ? 0.5 : -0.5) * b.dim.z});
-      }
+      s.kind = CollisionShape::Kind::kBox;
+      s.size_m = {b.dim.x, b.dim.y, b.dim.z};
       break;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& cy = static_cast<const urdf::Cylinder&>(*c.geometry);
-      for (int i = 0; i < kRing; ++i) {
-        const double a = 2.0 * std::numbers::pi * i / kRing;
-        for (double z : {-0.5 * cy.length, 0.5 * cy.length}) add({cy.radius * std::cos(a), cy.radius * std::sin(a), z});
-      }
+      s.kind = CollisionShape::Kind::kCylinder;
+      s.size_m = {cy.radius, cy.radius, cy.length};
       break;
     }
     case urdf::Geometry::SPHERE: {
-      const auto& s = static_cast<const urdf::Sphere&>(*c.geometry);
-      for (int i = 0; i < kRing; ++i) {
-        const double a = 2.0 * std::numbers::pi * i / kRing;
-        out.push_back(T.translation().head<2>() + s.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
-      }
+      const auto& sp = static_cast<const urdf::Sphere&>(*c.geometry);
+      s.kind = CollisionShape::Kind::kSphere;
+      s.size_m = Eigen::Vector3d::Constant(sp.radius);
       break;
     }
     default:
       L.fail("link '" + link.name + "': only box, cylinder and sphere collision shapes are supported (the footprint "
              "is computed from them)");
+  }
+  return s;
+}
+
+// Ground projection of one collision shape, as points for the hull.
+void project_shape(const CollisionShape& c, const Iso& T_vehicle_link, std::vector<Eigen::Vector2d>& out) {
+  const Iso T = T_vehicle_link * c.T_link_shape;
+  const auto add = [&](const Eigen::Vector3d& p) { out.push_back((T * p).head<2>()); };
+  constexpr int kRing = 72;
+  switch (c.kind) {
+    case CollisionShape::Kind::kBox:
+      for (int i = 0; i < 8; ++i) {
+        add({(i & 1 ? 0.5 : -0.5) * c.size_m.x(), (i & 2 ? 0.5 : -0.5) * c.size_m.y(),
+             (i & 4 ? 0.5 : -0.5) * c.size_m.z()});
+      }
+      break;
+    case CollisionShape::Kind::kCylinder:
+      for (int i = 0; i < kRing; ++i) {
+        const double a = 2.0 * std::numbers::pi * i / kRing;
+        for (double z : {-0.5 * c.size_m.z(), 0.5 * c.size_m.z()}) {
+          add({c.size_m.x() * std::cos(a), c.size_m.x() * std::sin(a), z});
+        }
+      }
+      break;
+    case CollisionShape::Kind::kSphere:
+      for (int i = 0; i < kRing; ++i) {
+        const double a = 2.0 * std::numbers::pi * i / kRing;
+        out.push_back(T.translation().head<2>() + c.size_m.x() * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+      break;
   }
 }
 
@@ -263,18 +287,56 @@ ChairModel parse_chair_model(const std::string& urdf_xml, const std::string& urd
     m.casters.push_back(c);
   }
 
-  // Masses and footprint over every link.
+  // Links (bodies, masses, shapes) and the footprint over all of them.
   L.link(chair_names::kOccupantLink);
   std::vector<Eigen::Vector2d> ground;
   std::vector<urdf::LinkSharedPtr> links;
   urdf_model->getLinks(links);
+  std::sort(links.begin(), links.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
   for (const auto& l : links) {
-    const double mass = l->inertial ? l->inertial->mass : 0.0;
-    (l->name == chair_names::kOccupantLink ? m.occupant_mass_kg : m.chair_mass_kg) += mass;
-    const Iso T = L.pose_of(*l);
-    for (const auto& c : l->collision_array) {
-      if (c && c->geometry) project_shape(L, *l, *c, T, ground);
+    ChairLink cl;
+    cl.name = l->name;
+    cl.T_vehicle_link = L.pose_of(*l);
+    cl.body = std::string(kChassisBody);
+    for (auto joint = l->parent_joint; joint; joint = L.link(joint->parent_link_name)->parent_joint) {
+      if (joint->type != urdf::Joint::FIXED) {
+        cl.body = joint->name;
+        break;
+      }
     }
+    if (l->inertial) {
+      cl.mass_kg = l->inertial->mass;
+      const Iso T_link_inertial = to_iso(l->inertial->origin);
+      cl.com_link_m = T_link_inertial.translation();
+      const auto& in = *l->inertial;
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      cl.inertia_link_kgm2 = T_link_inertial.linear() * I * T_link_inertial.linear().transpose();
+    }
+    (l->name == chair_names::kOccupantLink ? m.occupant_mass_kg : m.chair_mass_kg) += cl.mass_kg;
+    for (const auto& c : l->collision_array) {
+      if (!c || !c->geometry) continue;
+      cl.shapes.push_back(to_shape(L, *l, *c));
+      project_shape(cl.shapes.back(), cl.T_vehicle_link, ground);
+    }
+    m.links.push_back(std::move(cl));
+  }
+  for (const auto& [name, j] : urdf_model->joints_) {
+    if (j->type == urdf::Joint::FIXED) continue;
+    if (j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::REVOLUTE) {
+      L.fail("joint '" + name + "': only fixed, continuous and revolute joints are supported");
+    }
+    const auto child = L.link(j->child_link_name);
+    const Iso T_child = L.pose_of(*child);
+    ChairJoint cj;
+    cj.name = name;
+    const auto parent = L.link(j->parent_link_name);
+    for (const auto& cl : m.links) {
+      if (cl.name == parent->name) cj.parent_body = cl.body;
+    }
+    cj.pivot_m = T_child.translation();
+    cj.axis = (T_child.linear() * Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z)).normalized();
+    m.joints.push_back(cj);
   }
   m.footprint = Polygon2::convex_hull(ground).simplified(kFootprintTolerance_m);
   if (m.footprint.empty()) L.fail("the collision shapes give no footprint on the ground");

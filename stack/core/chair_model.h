@@ -52,6 +52,37 @@ struct Caster {
   double trail_m{0.0};  // horizontal distance from swivel axis to wheel axle
 };
 
+// One collision shape of a link, in the link frame.
+struct CollisionShape {
+  enum class Kind { kBox, kCylinder, kSphere };
+  Kind kind{Kind::kBox};
+  // box: full extents (x, y, z); cylinder: (radius, radius, length along its z); sphere: radius in all three
+  Eigen::Vector3d size_m{Eigen::Vector3d::Zero()};
+  Eigen::Isometry3d T_link_shape{Eigen::Isometry3d::Identity()};
+};
+
+// A URDF link at the chair's rest pose (every joint at zero).
+struct ChairLink {
+  std::string name;
+  // The rigid body it moves with: kChassisBody for links fixed to the root,
+  // otherwise the name of the nearest moving joint above it.
+  std::string body;
+  Eigen::Isometry3d T_vehicle_link{Eigen::Isometry3d::Identity()};
+  double mass_kg{0.0};
+  Eigen::Vector3d com_link_m{Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d inertia_link_kgm2{Eigen::Matrix3d::Zero()};  // about the COM, in link axes
+  std::vector<CollisionShape> shapes;
+};
+inline constexpr std::string_view kChassisBody = "chassis";
+
+// A moving (continuous or revolute) joint at rest; its child body carries its name.
+struct ChairJoint {
+  std::string name;
+  std::string parent_body;
+  Eigen::Vector3d pivot_m{Eigen::Vector3d::Zero()};  // vehicle frame
+  Eigen::Vector3d axis{Eigen::Vector3d::UnitY()};    // vehicle frame, unit length
+};
+
 struct SensorMount {
   std::string link;                    // optical-frame link name, also the sensor's name
   SensorMountTransform T_vehicle_sensor;  // maps optical-frame points to the vehicle frame
@@ -69,6 +100,8 @@ struct ChairModel {
   int encoder_ticks_per_rev{0};    // per drive-wheel revolution
   std::vector<Caster> casters;
   std::vector<SensorMount> sensors;  // in the order of the YAML
+  std::vector<ChairLink> links;      // every link, for the simulator's bodies
+  std::vector<ChairJoint> joints;    // every moving joint (wheels, caster swivels and wheels)
   double chair_mass_kg{0.0};         // every link but the occupant
   double occupant_mass_kg{0.0};
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 #include <numbers>
 #include <sstream>
 
@@ -132,6 +133,42 @@ TEST_F(ChairModelTest, SensorsSeeBothJambsOfAnAdaDoorFrom1To3m) {
       }
       EXPECT_GE(visible * 0.05, 0.4) << "jamb at y=" << jamb_y << ", " << distance_m << " m ahead";
     }
+  }
+}
+
+TEST_F(ChairModelTest, LinksGroupIntoElevenRigidBodiesJoinedByTenJoints) {
+  std::set<std::string> bodies;
+  double mass = 0.0;
+  for (const auto& l : m().links) {
+    bodies.insert(l.body);
+    mass += l.mass_kg;
+    if (l.name == "seated_user" || l.name == "left_depth_optical" || l.name == "footrest") {
+      EXPECT_EQ(l.body, kChassisBody) << l.name;
+    }
+  }
+  EXPECT_EQ(bodies.size(), 11u);  // chassis, 2 drive wheels, 4 caster forks, 4 caster wheels
+  EXPECT_NEAR(mass, m().total_mass_kg(), 1e-9);
+  ASSERT_EQ(m().joints.size(), 10u);
+  for (const auto& j : m().joints) {
+    EXPECT_TRUE(bodies.count(j.name)) << j.name << " must move a body";
+    EXPECT_TRUE(bodies.count(j.parent_body)) << j.name;
+    EXPECT_NEAR(j.axis.norm(), 1.0, 1e-12);
+    if (j.name.find("swivel") != std::string::npos) {
+      EXPECT_EQ(j.parent_body, kChassisBody);
+      EXPECT_NEAR(std::abs(j.axis.z()), 1.0, 1e-9) << j.name;
+    } else {
+      EXPECT_NEAR(std::abs(j.axis.y()), 1.0, 1e-9) << j.name;
+    }
+    if (j.name == "left_drive_wheel_joint") {
+      EXPECT_TRUE(j.pivot_m.isApprox(m().left_wheel.center_m));
+    }
+  }
+  // The drive wheel's inertia is that of a 4 kg, 0.165 m disc about its axle (vehicle y).
+  for (const auto& l : m().links) {
+    if (l.name != "left_drive_wheel") continue;
+    EXPECT_NEAR(l.inertia_link_kgm2(1, 1), 0.5 * 4.0 * 0.165 * 0.165, 1e-4);
+    ASSERT_EQ(l.shapes.size(), 1u);
+    EXPECT_EQ(l.shapes[0].kind, CollisionShape::Kind::kCylinder);
   }
 }
 
