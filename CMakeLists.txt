@@ -25,8 +25,8 @@ find_package(Threads REQUIRED)
 
 # Layers, lowest first; each library links only the ones above it in this list.
 add_subdirectory(stack)
-add_subdirectory(sim)
 add_subdirectory(worlds)
+add_subdirectory(sim)
 add_subdirectory(bench)
 
 if(COPILOT_BUILD_TESTS)

@@ -1,1 +1,9 @@
-# sim/: see README.md in this folder; code lands with its issue.
+# sim/: the simulator. Links stack/ and worlds/; the stack never links this.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)  # double precision
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+copilot_library(copilot_sim
+  SOURCES motor_model.cpp physics_world.cpp motor_controller.cpp demand_script.cpp drive_episode.cpp
+  DEPS copilot_worlds copilot_io copilot_core
+  PRIVATE_DEPS PkgConfig::BULLET)

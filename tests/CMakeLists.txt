@@ -27,6 +27,7 @@ copilot_test(stack/io/socketcan_bus_test.cpp DEPS copilot_io)
 copilot_test(stack/io/candump_log_test.cpp DEPS copilot_io)
 copilot_test(stack/io/chair_dbc_test.cpp DEPS copilot_io)
 copilot_test(stack/app/bus_exercise_test.cpp DEPS copilot_app)
+copilot_test(sim/drive_episode_test.cpp DEPS copilot_sim)
 
 # The executables' edges: bad input gives a named error and a non-zero exit.
 add_subdirectory(cli)

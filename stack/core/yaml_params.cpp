@@ -170,12 +170,18 @@ bool read_scalar(ParamReader::State& s, std::string_view key, T& out, Presence p
 }
 
 template <int N>
-bool read_vector(ParamReader::State& s, std::string_view key, Eigen::Matrix<double, N, 1>& out, Presence p) {
-  const YAML::Node n = lookup(s, key, p);
-  if (!n.IsDefined() || n.IsNull()) return false;
+void vector_from(const ParamReader::State& s, std::string_view key, const YAML::Node& n,
+                 Eigen::Matrix<double, N, 1>& out) {
   const std::string expected = "a list of " + std::to_string(N) + " numbers";
   if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) mistyped(s, key, n, expected);
   for (int i = 0; i < N; ++i) out[i] = number_as(s, key, n[static_cast<std::size_t>(i)]);
+}
+
+template <int N>
+bool read_vector(ParamReader::State& s, std::string_view key, Eigen::Matrix<double, N, 1>& out, Presence p) {
+  const YAML::Node n = lookup(s, key, p);
+  if (!n.IsDefined() || n.IsNull()) return false;
+  vector_from<N>(s, key, n, out);
   return true;
 }
 
@@ -228,6 +234,19 @@ bool ParamReader::field(std::string_view key, Eigen::Vector2d& out, Presence p) 
 }
 bool ParamReader::field(std::string_view key, Eigen::Vector3d& out, Presence p) {
   return read_vector<3>(*state_, key, out, p);
+}
+
+bool ParamReader::field(std::string_view key, std::vector<Eigen::Vector2d>& out, Presence p) {
+  const YAML::Node n = lookup(*state_, key, p);
+  if (!n.IsDefined() || n.IsNull()) return false;
+  if (!n.IsSequence()) mistyped(*state_, key, n, "a list of [x, y] points");
+  out.clear();
+  for (const auto& item : n) {
+    Eigen::Vector2d v;
+    vector_from<2>(*state_, key, item, v);
+    out.push_back(v);
+  }
+  return true;
 }
 
 std::optional<std::size_t> ParamReader::choose(std::string_view key, const std::vector<std::string_view>& names,

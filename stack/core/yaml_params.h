@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -67,17 +68,23 @@ class ParamReader {
   bool field(std::string_view key, std::vector<std::string>& out, Presence p = Presence::kOptional);
   bool field(std::string_view key, Eigen::Vector2d& out, Presence p = Presence::kOptional);
   bool field(std::string_view key, Eigen::Vector3d& out, Presence p = Presence::kOptional);
+  bool field(std::string_view key, std::vector<Eigen::Vector2d>& out, Presence p = Presence::kOptional);
 
-  // Reads a string that must be one of `names` and stores the matching value.
-  template <class E>
-  bool choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> names,
-              Presence p = Presence::kOptional) {
+  // Reads a string that must be one of the names in `table` (pairs of name and
+  // value, e.g. an array of std::pair<const char*, E>) and stores the value.
+  template <class E, class Table>
+  bool choice(std::string_view key, E& out, const Table& table, Presence p = Presence::kOptional) {
     std::vector<std::string_view> labels;
-    for (const auto& n : names) labels.push_back(n.first);
+    for (const auto& entry : table) labels.push_back(entry.first);
     const std::optional<std::size_t> i = choose(key, labels, p);
     if (!i) return false;
-    out = std::data(names)[*i].second;
+    out = std::next(std::begin(table), static_cast<std::ptrdiff_t>(*i))->second;
     return true;
+  }
+  template <class E>
+  bool choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> table,
+              Presence p = Presence::kOptional) {
+    return choice<E, std::initializer_list<std::pair<std::string_view, E>>>(key, out, table, p);
   }
 
   // Reads a nested map into a struct with its own load(ParamReader&, T&).
