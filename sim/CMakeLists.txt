@@ -5,5 +5,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 copilot_library(copilot_sim
   SOURCES motor_model.cpp physics_world.cpp motor_controller.cpp demand_script.cpp drive_episode.cpp
+          top_down_view.cpp
   DEPS copilot_worlds copilot_io copilot_core
-  PRIVATE_DEPS PkgConfig::BULLET)
+  PRIVATE_DEPS PkgConfig::BULLET opencv_core opencv_imgproc opencv_imgcodecs)
+
+copilot_executable(copilot-sim SOURCES app/copilot_sim_main.cpp DEPS copilot_sim CLI11::CLI11)
+target_compile_definitions(copilot-sim PRIVATE COPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -21,9 +21,15 @@ DemandScript parse_demand_script(const std::string& text, const std::string& nam
   DemandScript s;
   std::istringstream in(text);
   std::string line;
+  bool header_done = false;  // a "t_s,..." header is allowed before the first row
   for (int n = 1; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line.front() == '#' || (n == 1 && line.rfind("t_s", 0) == 0)) continue;
+    if (line.empty() || line.front() == '#') continue;
+    if (!header_done && line.rfind("t_s", 0) == 0) {
+      header_done = true;
+      continue;
+    }
+    header_done = true;
     const auto fail = [&](const std::string& what) {
       throw std::runtime_error(name + ":" + std::to_string(n) + ": " + what + " (expected t_s,left,right[,send])");
     };

@@ -3,7 +3,7 @@
 //   t_s,left,right[,send]
 // one row per change; each row holds until the next. send = 0 stops sending
 // MOTOR_DEMAND (to exercise the controller's watchdog). '#' lines are comments;
-// a first line starting with "t_s" is a header.
+// a line starting with "t_s" before the first row is a header.
 
 #include <string>
 #include <vector>

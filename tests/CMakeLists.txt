@@ -27,6 +27,9 @@ copilot_test(stack/io/socketcan_bus_test.cpp DEPS copilot_io)
 copilot_test(stack/io/candump_log_test.cpp DEPS copilot_io)
 copilot_test(stack/io/chair_dbc_test.cpp DEPS copilot_io)
 copilot_test(stack/app/bus_exercise_test.cpp DEPS copilot_app)
+copilot_test(worlds/scenario_test.cpp DEPS copilot_worlds)
+copilot_test(worlds/world_geometry_test.cpp DEPS copilot_worlds)
+copilot_test(worlds/generator_test.cpp DEPS copilot_worlds)
 copilot_test(sim/drive_episode_test.cpp DEPS copilot_sim)
 
 # The executables' edges: bad input gives a named error and a non-zero exit.

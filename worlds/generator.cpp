@@ -1,5 +1,6 @@
 #include "worlds/generator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +10,6 @@
 #include <stdexcept>
 
 #include "stack/core/rng.h"
-#include "worlds/world_geometry.h"
 
 namespace copilot::worlds {
 namespace {
@@ -114,8 +114,13 @@ Scenario hard(Draw& d, Scenario s) {
   s.door.glass_leaf = d.chance(0.3);
   s.door.material = d.pick(kMats);
   if (s.door.type != DoorType::kSliding && d.chance(0.3)) s.door.sidelight_width_m = mm(d.uniform(0.3, 0.6));
-  const double clear = d.uniform(0.82, 1.2);
-  set_opening_for_clear_width(s, s.door.type == DoorType::kDouble ? clear + 0.1 : clear);
+  // A real frame (0.86-1.25 m single, up to 1.6 m double) with the leaf where
+  // it is: if that leaves less than the ADA minimum, open the leaf further.
+  s.doorway.width_m = mm(s.door.type == DoorType::kDouble ? d.uniform(1.2, 1.6) : d.uniform(0.86, 1.25));
+  while (s.clear_width_m() < kAdaMinWidth_m && s.door.open_angle_deg < 180.0) {
+    s.door.open_angle_deg = std::min(180.0, s.door.open_angle_deg + 5.0);
+  }
+  if (s.clear_width_m() < kAdaMinWidth_m) set_opening_for_clear_width(s, kAdaMinWidth_m + d.uniform(0.0, 0.1));
   s.beyond.type = d.chance(0.6) ? Beyond::kRoom : Beyond::kCorridor;
   s.beyond.depth_m = mm(s.beyond.type == Beyond::kRoom ? d.uniform(2.5, 4.5) : d.uniform(1.4, 2.2));
   s.beyond.width_m = mm(d.uniform(3.0, 5.0));

@@ -30,3 +30,36 @@ add_test(NAME cli.inspect_decode_bad_log COMMAND ${INSPECT} decode ${CMAKE_CURRE
 set_tests_properties(cli.inspect_decode_bad_log PROPERTIES PASS_REGULAR_EXPRESSION "garbage\\.log:2: not a candump -L line")
 add_test(NAME cli.inspect_decode_bad_log_fails COMMAND ${INSPECT} decode ${CMAKE_CURRENT_BINARY_DIR}/garbage.log)
 set_tests_properties(cli.inspect_decode_bad_log_fails PROPERTIES WILL_FAIL TRUE)
+
+# copilot-sim
+set(SIM $<TARGET_FILE:copilot-sim>)
+set(OUT ${CMAKE_CURRENT_BINARY_DIR})
+set(EXAMPLES ${PROJECT_SOURCE_DIR}/worlds/examples)
+
+add_test(NAME cli.sim_generate_a COMMAND ${SIM} generate --profile paper --count 25 --seed 4 --out ${OUT}/gen_a)
+add_test(NAME cli.sim_generate_b COMMAND ${SIM} generate --profile paper --count 25 --seed 4 --out ${OUT}/gen_b)
+add_test(NAME cli.sim_generate_same_bytes
+  COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/gen_a/paper_00024.yaml ${OUT}/gen_b/paper_00024.yaml)
+set_tests_properties(cli.sim_generate_same_bytes PROPERTIES DEPENDS "cli.sim_generate_a;cli.sim_generate_b")
+add_test(NAME cli.sim_generate_bad_profile COMMAND ${SIM} generate --profile easy --count 1 --out ${OUT}/gen_x)
+set_tests_properties(cli.sim_generate_bad_profile PROPERTIES PASS_REGULAR_EXPRESSION "--profile 'easy': unknown")
+
+add_test(NAME cli.sim_draw COMMAND ${SIM} draw ${EXAMPLES}/doorway_82cm.yaml --out ${OUT}/doorway.png)
+set_tests_properties(cli.sim_draw PROPERTIES PASS_REGULAR_EXPRESSION "clear width 0\\.820 m")
+add_test(NAME cli.sim_draw_png_exists COMMAND ${CMAKE_COMMAND} -E cat ${OUT}/doorway.png)
+set_tests_properties(cli.sim_draw_png_exists PROPERTIES DEPENDS cli.sim_draw PASS_REGULAR_EXPRESSION "PNG")
+
+add_test(NAME cli.sim_drive_through_82cm COMMAND ${SIM} drive ${EXAMPLES}/doorway_82cm.yaml
+  --script ${EXAMPLES}/straight_through.csv --out ${OUT}/drive)
+set_tests_properties(cli.sim_drive_through_82cm PROPERTIES PASS_REGULAR_EXPRESSION "0 contact\\(s\\)")
+
+file(WRITE ${OUT}/bad_scenario.yaml "seed: 1\nchair: {x_m: -2, y_m: 0, yaw_deg: 0}\ndoorway:\n  width_m: wide\n")
+add_test(NAME cli.sim_draw_bad_scenario COMMAND ${SIM} draw ${OUT}/bad_scenario.yaml --out ${OUT}/bad.png)
+set_tests_properties(cli.sim_draw_bad_scenario PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_scenario\\.yaml:4: doorway\\.width_m: expected a number, got 'wide'")
+add_test(NAME cli.sim_draw_bad_scenario_fails COMMAND ${SIM} draw ${OUT}/bad_scenario.yaml --out ${OUT}/bad.png)
+set_tests_properties(cli.sim_draw_bad_scenario_fails PROPERTIES WILL_FAIL TRUE)
+
+file(WRITE ${OUT}/bad_script.csv "t_s,left,right\n0,0.2,0.2\n1,fast,0.2\n")
+add_test(NAME cli.sim_drive_bad_script COMMAND ${SIM} drive ${EXAMPLES}/doorway_82cm.yaml --script ${OUT}/bad_script.csv)
+set_tests_properties(cli.sim_drive_bad_script PROPERTIES PASS_REGULAR_EXPRESSION "bad_script\\.csv:3: left 'fast' is not a number")

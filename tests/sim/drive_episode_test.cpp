@@ -162,6 +162,20 @@ TEST(DriveEpisode, CentredChairPasses82cmOpeningOffsetOneTouchesTheJamb) {
   EXPECT_NEAR(c.position_m.x(), 0.0, 0.05);
 }
 
+TEST(DriveEpisode, APedestrianWalkingIntoTheChairIsRecordedAsAContact) {
+  worlds::Scenario s = open_floor();
+  worlds::Pedestrian p;
+  p.start_time_s = 1.0;
+  p.speed_mps = 1.0;
+  p.path_m = {{0.0, 3.0}, {0.0, -3.0}};
+  s.pedestrians.push_back(p);
+  const DriveResult r = run_drive(s, chair(), constant(0.0, 0.0, 6.0), options(6.0));
+  ASSERT_FALSE(r.contacts.empty());
+  EXPECT_EQ(r.contacts.front().other, "pedestrian_0");
+  // The pedestrian (radius 0.25) reaches the chair's side (y = 0.305) after ~2.45 m.
+  EXPECT_NEAR(r.contacts.front().t_s, 1.0 + (3.0 - 0.305 - 0.25), 0.15);
+}
+
 TEST(DriveEpisode, SameScenarioTwiceIsBitIdentical) {
   DemandScript s;
   s.rows = {{0.0, 0.6, 0.4, true}, {2.0, -0.2, 0.5, true}, {4.0, 0.3, 0.3, true}};
