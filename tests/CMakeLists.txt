@@ -30,6 +30,8 @@ copilot_test(stack/app/bus_exercise_test.cpp DEPS copilot_app)
 copilot_test(worlds/scenario_test.cpp DEPS copilot_worlds)
 copilot_test(worlds/world_geometry_test.cpp DEPS copilot_worlds)
 copilot_test(worlds/generator_test.cpp DEPS copilot_worlds)
+copilot_test(sim/motor_controller_test.cpp DEPS copilot_sim)
+copilot_test(sim/demand_script_test.cpp DEPS copilot_sim)
 copilot_test(sim/drive_episode_test.cpp DEPS copilot_sim)
 
 # The executables' edges: bad input gives a named error and a non-zero exit.
