@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "stack/io/chair_protocol.h"
+#include "tests/support/run_python.h"
 #include "stack/io/loopback_bus.h"
 
 namespace copilot::bus {
@@ -121,15 +122,8 @@ TEST(CandumpLog, PythonCanReadsBackEveryIdAndByte) {
       "import can, sys\n"
       "for m in can.CanutilsLogReader(sys.argv[1]):\n"
       "    print('%.6f %s %X %d %s' % (m.timestamp, m.channel, m.arbitration_id, m.dlc, m.data.hex()))\n";
-  const std::string script_path = ::testing::TempDir() + "/read_log.py";
-  std::ofstream(script_path) << script;
-  const std::string cmd = std::string(COPILOT_PYTHON) + " " + script_path + " " + path + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) output += buf;
-  ASSERT_EQ(pclose(pipe), 0) << "python-can failed (is python3-can installed? ./dev deps):\n" << output;
+  const auto [status, output] = copilot::testing::run_python("read_log", script, path, true);
+  ASSERT_EQ(status, 0) << "python-can failed (is python3-can installed? ./dev deps):\n" << output;
   std::istringstream lines(output);
   std::string line;
   std::size_t i = 0;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "stack/io/chair_protocol.h"
+#include "tests/support/run_python.h"
 
 namespace copilot::bus {
 namespace {
@@ -68,16 +69,9 @@ TEST(ChairDbc, CanmatrixDecodesEveryMessageAsTheCodecEncodedIt) {
       "    crc_ok = crc8(bytes([ident & 0xFF, ident >> 8]) + data[:-1]) == data[-1]\n"
       "    sigs = ' '.join('%s=%d' % (k, v.raw_value) for k, v in f.decode(data).items())\n"
       "    print(f.name, f.size, int(crc_ok), sigs)\n";
-  const std::string script_path = ::testing::TempDir() + "/dbc_decode.py";
-  std::ofstream(script_path) << script;
-  const std::string cmd = std::string(COPILOT_PYTHON) + " " + script_path + " " COPILOT_SOURCE_DIR
-                          "/stack/io/copilot_chair.dbc " + frames_path + " 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) output += buf;
-  ASSERT_EQ(pclose(pipe), 0) << "canmatrix failed (is python3-canmatrix installed? ./dev deps):\n" << output;
+  const auto [status, output] = copilot::testing::run_python(
+      "dbc_decode", script, COPILOT_SOURCE_DIR "/stack/io/copilot_chair.dbc " + frames_path, false);
+  ASSERT_EQ(status, 0) << "canmatrix failed (is python3-canmatrix installed? ./dev deps):\n" << output;
 
   std::istringstream lines(output);
   std::string line;
