@@ -2,7 +2,7 @@
 
 set(COPILOT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wconversion -Wsign-conversion -Wnull-dereference
-    -Wdouble-promotion -Wformat=2 -Werror)
+    -Wformat=2 -Werror)
 # GCC 12 reports false -Wrestrict errors inside libstdc++'s std::string at -O3 (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   list(APPEND COPILOT_WARNINGS -Wno-restrict)

@@ -33,6 +33,7 @@ copilot_test(worlds/generator_test.cpp DEPS copilot_worlds)
 copilot_test(sim/motor_controller_test.cpp DEPS copilot_sim)
 copilot_test(sim/demand_script_test.cpp DEPS copilot_sim)
 copilot_test(sim/drive_episode_test.cpp DEPS copilot_sim)
+copilot_test(sim/depth_sensor_test.cpp DEPS copilot_sim)
 
 # The executables' edges: bad input gives a named error and a non-zero exit.
 add_subdirectory(cli)

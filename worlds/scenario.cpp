@@ -188,6 +188,7 @@ void load(ParamReader& r, Scenario& s) {
   r.section("doorway", s.doorway, s.layout == Layout::kDoorway ? Presence::kRequired : Presence::kOptional);
   r.section("door", s.door);
   r.section("beyond", s.beyond);
+  r.choice("glass_returns", s.glass_returns, {{"behind", GlassReturns::kBehind}, {"none", GlassReturns::kNone}});
   r.field("gap_m", s.gap_m);
   r.list("clutter", s.clutter);
   r.list("pedestrians", s.pedestrians);
@@ -264,6 +265,7 @@ std::string to_yaml(const Scenario& s) {
   o << "seed: " << s.seed << "\n";
   o << "layout: " << name(s.layout) << "\n";
   o << "time_limit_s: " << num(s.time_limit_s) << "\n";
+  o << "glass_returns: " << (s.glass_returns == GlassReturns::kBehind ? "behind" : "none") << "\n";
   if (s.layout == Layout::kDoorway) {
     o << "wall:\n  thickness_m: " << num(s.wall.thickness_m) << "\n  length_m: " << num(s.wall.length_m)
       << "\n  height_m: " << num(s.wall.height_m) << "\n  material: " << name(s.wall.material) << "\n";

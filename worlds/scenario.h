@@ -32,6 +32,7 @@ enum class Swing { kIn, kOut };          // in: away from the approaching chair;
 enum class Beyond { kOpen, kRoom, kCorridor, kObstruction };
 enum class ClutterKind { kBox, kFileCabinet, kTable, kChair, kBin };
 enum class UserProfile { kJoystick, kHeadArray, kOverride };
+enum class GlassReturns { kBehind, kNone };  // structured light through glass: what lies behind, or nothing
 
 const char* name(Material m);
 const char* name(Layout l);
@@ -132,6 +133,7 @@ struct Scenario {
   Doorway doorway;
   Door door;
   BeyondSpace beyond;
+  GlassReturns glass_returns{GlassReturns::kBehind};
   double gap_m{0.7};         // cabinet_gap: between the cabinets; corridor: corridor width; table: span between legs
   std::vector<Clutter> clutter;
   std::vector<Pedestrian> pedestrians;

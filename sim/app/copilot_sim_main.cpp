@@ -13,6 +13,8 @@
 #include <stdexcept>
 
 #include "sim/drive_episode.h"
+#include "sim/render/depth_renderer.h"
+#include "sim/sensor/depth_camera.h"
 #include "sim/top_down_view.h"
 #include "stack/core/chair_model.h"
 #include "stack/core/yaml_params.h"
@@ -139,6 +141,110 @@ int cmd_drive(const std::string& scenario_path, const std::string& script_path, 
   return 0;
 }
 
+sim::StructuredLightParams sensor_params(const std::string& preset, const std::string& config_path,
+                                        const std::string& distortion) {
+  sim::StructuredLightParams p = sim::structured_light_preset(preset);
+  if (!config_path.empty()) {
+    ParamReader r = ParamReader::from_file(config_path);
+    load(r, p);
+    r.finish();
+  }
+  if (distortion == "none") p.distortion = sim::DistortionModel::kNone;
+  if (distortion == "redwood") p.distortion = sim::DistortionModel::kRedwood;
+  if (distortion == "synthetic") p.distortion = sim::DistortionModel::kSynthetic;
+  return p;
+}
+
+void print_frame_stats(const DepthImage& d) {
+  std::size_t valid = 0;
+  std::uint16_t lo = 65535, hi = 0;
+  for (const auto v : d.mm) {
+    if (v == 0) continue;
+    ++valid;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  std::printf("  %dx%d, %.1f %% returns, depth %.3f .. %.3f m\n", d.width, d.height,
+              100.0 * static_cast<double>(valid) / static_cast<double>(d.mm.size()), valid ? lo / 1000.0 : 0.0,
+              valid ? hi / 1000.0 : 0.0);
+}
+
+int cmd_render(const std::string& scenario_path, const std::string& sensor_name, double t_s, const std::string& out_dir,
+               const std::string& urdf, const sim::StructuredLightParams& params, std::uint64_t frame) {
+  const worlds::Scenario s = worlds::load_scenario(scenario_path);
+  const ChairModel chair = load_chair_model(urdf);
+  const SensorMount& mount = sim::find_sensor(chair, sensor_name);
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  sim::RendererOptions ro;
+  ro.glass_visible = s.glass_returns == worlds::GlassReturns::kNone;
+  sim::DepthRenderer renderer(s, g, &chair, ro);
+  std::printf("renderer: %s\n", renderer.description().c_str());
+  sim::SimulatedDepthSensor sensor(renderer, mount, params, s.seed);
+  Transform3<frame::World, frame::Vehicle> T_world_vehicle(
+      rotation_from_rpy(0.0, 0.0, s.chair.yaw_deg * std::numbers::pi / 180.0), Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0));
+  DepthImage d;
+  sensor.capture(T_world_vehicle, t_s, frame, d);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error(out_dir + ": cannot create the folder: " + ec.message());
+  char stem[128];
+  std::snprintf(stem, sizeof stem, "%s/%s_t%.3f", out_dir.c_str(), mount.link.c_str(), t_s);
+  sim::write_depth_png(d, std::string(stem) + ".png");
+  sim::write_depth_preview(d, params.max_range_m, std::string(stem) + "_preview.png");
+  std::printf("%s, sensor %s (%s preset), t = %.3f s:\n", scenario_path.c_str(), mount.link.c_str(),
+              params.preset.c_str(), t_s);
+  print_frame_stats(d);
+  std::printf("  wrote %s.png (16-bit mm, 0 = no return) and %s_preview.png\n", stem, stem);
+  return 0;
+}
+
+int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& depths, double tilt_deg, int frames,
+                     const std::string& out_dir, const std::string& urdf, const sim::StructuredLightParams& params,
+                     std::uint64_t seed) {
+  const ChairModel chair = load_chair_model(urdf);
+  const SensorMount& mount = sim::find_sensor(chair, sensor_name);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error(out_dir + ": cannot create the folder: " + ec.message());
+  std::ofstream index = open_out(out_dir + "/captures.yaml");
+  index << "# Simulated captures of a flat matte wall (copilot-sim wall-capture): distance_m is the\n"
+           "# tape-measured perpendicular distance from the optical centre to the wall.\n";
+  index << "sensor: " << mount.link << "\nserial: \"" << mount.intrinsics.serial << "\"\nwidth_px: "
+        << mount.intrinsics.width_px << "\nheight_px: " << mount.intrinsics.height_px << "\npreset: " << params.preset
+        << "\ncaptures:\n";
+  // The sensor at the origin, 1.5 m up, optical axis along world +x turned by the tilt about the vertical.
+  Eigen::Matrix3d R_world_optical;
+  R_world_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const Transform3<frame::World, frame::Sensor> T_world_sensor(
+      rotation_from_rpy(0.0, 0.0, tilt_deg * std::numbers::pi / 180.0) * R_world_optical, Eigen::Vector3d(0, 0, 1.5));
+  for (std::size_t k = 0; k < depths.size(); ++k) {
+    const double d = depths[k];
+    worlds::Scenario s;
+    s.seed = seed;
+    worlds::WorldGeometry g;
+    g.parts.push_back({"floor", worlds::Part::Shape::kBox, {30, 30, 0.1}, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)),
+                       worlds::Material::kMatte, true});
+    g.parts.push_back({"wall", worlds::Part::Shape::kBox, {0.1, 12.0, 6.0}, Eigen::Isometry3d(Eigen::Translation3d(d + 0.05, 0, 3.0)),
+                       worlds::Material::kMatte, false});
+    sim::DepthRenderer renderer(s, g, nullptr);
+    sim::SimulatedDepthSensor sensor(renderer, mount, params, seed);
+    for (int f = 0; f < frames; ++f) {
+      DepthImage img;
+      sensor.capture_at(T_world_sensor, 0.0, k * 1000 + static_cast<std::uint64_t>(f), img);
+      char name[96];
+      std::snprintf(name, sizeof name, "wall_%.2fm_tilt%+.1f_%02d.png", d, tilt_deg, f);
+      sim::write_depth_png(img, out_dir + "/" + name);
+      index << "  - {file: " << name << ", distance_m: " << d << ", tilt_deg: " << tilt_deg << ", frame: " << f << "}\n";
+      if (f == 0) {
+        std::printf("wall at %.2f m, tilt %+.1f deg:", d, tilt_deg);
+        print_frame_stats(img);
+      }
+    }
+  }
+  std::printf("wrote %zu captures x %d frames and captures.yaml to %s\n", depths.size(), frames, out_dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,11 +283,51 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 3600.0));
   drive->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
 
+  std::string sensor = "left";
+  double time_s = 0.0;
+  std::string preset = "carmine-1.09";
+  std::string sensor_config;
+  std::string distortion;
+  std::uint64_t frame = 0;
+  const auto add_sensor_options = [&](CLI::App* c) {
+    c->add_option("--sensor", sensor, "sensor link name, or its start (left, right)")->capture_default_str();
+    c->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
+    c->add_option("--sensor-config", sensor_config, "YAML overriding the preset's fields (sim/sensor/structured_light_model.h)")
+        ->check(CLI::ExistingFile);
+    c->add_option("--distortion", distortion, "override the distortion: none, redwood, synthetic")
+        ->check(CLI::IsMember({"none", "redwood", "synthetic"}));
+    c->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
+  };
+  auto* render = app.add_subcommand("render", "render one sensor's depth frame at the chair's start pose: 16-bit PNG + preview");
+  render->add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  render->add_option("--time", time_s, "simulated time (moves pedestrians)")->capture_default_str()->check(CLI::Range(0.0, 3600.0));
+  render->add_option("--frame", frame, "frame index (seeds the noise)")->capture_default_str();
+  render->add_option("--out", out_dir, "output folder")->required();
+  add_sensor_options(render);
+
+  std::vector<double> depths{0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+  double tilt_deg = 0.0;
+  int frames = 1;
+  std::uint64_t capture_seed = 1;
+  auto* wall = app.add_subcommand("wall-capture", "simulate calibration captures of a flat wall at tape-measured distances");
+  wall->add_option("--depths", depths, "distances to the wall (m), comma separated")->delimiter(',')->capture_default_str()
+      ->check(CLI::Range(0.2, 10.0));
+  wall->add_option("--tilt-deg", tilt_deg, "sensor yaw relative to the wall normal")->capture_default_str()->check(CLI::Range(-60.0, 60.0));
+  wall->add_option("--frames", frames, "frames per distance")->capture_default_str()->check(CLI::Range(1, 1000));
+  wall->add_option("--seed", capture_seed, "noise seed")->capture_default_str();
+  wall->add_option("--out", out_dir, "output folder")->required();
+  add_sensor_options(wall);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);
+    if (*render) return cmd_render(scenario, sensor, time_s, out_dir, urdf, sensor_params(preset, sensor_config, distortion), frame);
+    if (*wall) {
+      return cmd_wall_capture(sensor, depths, tilt_deg, frames, out_dir, urdf, sensor_params(preset, sensor_config, distortion),
+                              capture_seed);
+    }
   } catch (const std::exception& e) {
     std::cerr << "copilot-sim: " << e.what() << "\n";
     return 1;

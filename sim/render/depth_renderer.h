@@ -1,0 +1,78 @@
+#pragma once
+// Headless depth rendering through EGL (no display server): the Mesa
+// surfaceless or device platform on CPU machines, a GPU's EGL device where one
+// exists. Renders what a structured-light sensor's camera sees (optical-axis
+// depth, the material and incidence angle of the surface) and, in a second
+// pass from the projector's pose, whether the projector illuminates each point.
+//
+// World meshes are uploaded once as indexed buffers; pedestrians and the chair's
+// own body move by transform. Not thread-safe: one renderer per thread.
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "stack/core/chair_model.h"
+#include "stack/core/depth_intrinsics.h"
+#include "stack/core/pose.h"
+#include "worlds/scenario.h"
+#include "worlds/world_geometry.h"
+
+namespace copilot::sim {
+
+// What the camera sees at each pixel (row-major, index v * width + u).
+struct RenderedView {
+  int width{0};
+  int height{0};
+  std::vector<float> z_m;                 // optical-axis depth; 0 where nothing is in range
+  std::vector<std::uint8_t> material;     // worlds::Material + 1; 0 where nothing
+  std::vector<std::uint8_t> cos_incidence;  // |cos| of the angle between ray and surface normal, 0..255
+  std::vector<std::uint8_t> lit;          // 1 if the projector illuminates the point (after the projector pass)
+};
+
+enum class EglPlatform { kAuto, kDevice, kSurfaceless };
+
+struct RendererOptions {
+  // kAuto: a hardware EGL device if there is one, else Mesa surfaceless, else
+  // the software device. The environment variable COPILOT_EGL_PLATFORM
+  // (auto, device, surfaceless) overrides this field.
+  EglPlatform platform{EglPlatform::kAuto};
+  double near_m{0.1};
+  double far_m{12.0};
+  bool glass_visible{false};  // draw glass (the sensor model then drops it); false: see what is behind
+};
+
+class DepthRenderer {
+ public:
+  // Creates the EGL context and uploads the world. chair: if given, its body
+  // (all collision shapes but the depth sensors' own) is drawn at the chair pose.
+  // Throws std::runtime_error saying which EGL or GL step failed.
+  DepthRenderer(const worlds::Scenario& scenario, const worlds::WorldGeometry& geometry, const ChairModel* chair,
+                const RendererOptions& options = {});
+  ~DepthRenderer();
+  DepthRenderer(const DepthRenderer&) = delete;
+  DepthRenderer& operator=(const DepthRenderer&) = delete;
+
+  // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6"
+  const std::string& description() const;
+
+  // Moves the dynamic parts to time t_s (pedestrians) and the chair to T_world_vehicle.
+  void set_time(double t_s);
+  void set_chair_pose(const Transform3<frame::World, frame::Vehicle>& T_world_vehicle);
+
+  // Renders the camera view. projector_offset_m: the projector's position in
+  // the camera's optical frame (a Carmine's is ~7.5 cm along +x); with
+  // projector = false the projector pass is skipped and every pixel is lit.
+  void render(const Transform3<frame::World, frame::Sensor>& T_world_camera, const DepthIntrinsics& intrinsics,
+              const Eigen::Vector3d& projector_offset_m, bool projector, RenderedView& out);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace copilot::sim

@@ -1,0 +1,77 @@
+#include "sim/sensor/depth_camera.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstring>
+#include <stdexcept>
+
+namespace copilot::sim {
+
+SimulatedDepthSensor::SimulatedDepthSensor(DepthRenderer& renderer, const SensorMount& mount,
+                                           const StructuredLightParams& params, std::uint64_t seed)
+    : renderer_(renderer), mount_(mount), model_(mount.intrinsics, params, seed, mount.link) {}
+
+void SimulatedDepthSensor::capture(const Transform3<frame::World, frame::Vehicle>& T_world_vehicle, double t_s,
+                                   std::uint64_t frame_index, DepthImage& out) {
+  renderer_.set_chair_pose(T_world_vehicle);
+  capture_at(T_world_vehicle * mount_.T_vehicle_sensor, t_s, frame_index, out);
+}
+
+void SimulatedDepthSensor::capture_at(const Transform3<frame::World, frame::Sensor>& T_world_sensor, double t_s,
+                                      std::uint64_t frame_index, DepthImage& out) {
+  renderer_.set_time(t_s);
+  const bool projector = model_.params().shadows;
+  renderer_.render(T_world_sensor, mount_.intrinsics, Eigen::Vector3d(model_.params().projector_baseline_m, 0.0, 0.0),
+                   projector, view_);
+  model_.apply(view_, frame_index, t_s, out);
+}
+
+const SensorMount& find_sensor(const ChairModel& chair, const std::string& name) {
+  for (const auto& s : chair.sensors) {
+    if (s.link == name) return s;
+  }
+  const SensorMount* match = nullptr;
+  for (const auto& s : chair.sensors) {
+    if (s.link.rfind(name, 0) == 0) {
+      if (match) throw std::invalid_argument("--sensor '" + name + "' is ambiguous");
+      match = &s;
+    }
+  }
+  if (match) return *match;
+  std::string known;
+  for (const auto& s : chair.sensors) known += (known.empty() ? "" : ", ") + s.link;
+  throw std::invalid_argument("--sensor '" + name + "': no such sensor on the chair (sensors: " + known + ")");
+}
+
+void write_depth_png(const DepthImage& image, const std::string& path) {
+  cv::Mat m(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.mm.data()));
+  if (!cv::imwrite(path, m)) throw std::runtime_error(path + ": cannot write the depth PNG");
+}
+
+void write_depth_preview(const DepthImage& image, double max_depth_m, const std::string& path) {
+  cv::Mat depth(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.mm.data()));
+  cv::Mat scaled;
+  depth.convertTo(scaled, CV_8UC1, -255.0 / (1000.0 * max_depth_m), 255.0);  // near bright, far dark
+  cv::Mat colour;
+  cv::applyColorMap(scaled, colour, cv::COLORMAP_JET);
+  colour.setTo(cv::Scalar(0, 0, 0), depth == 0);
+  if (!cv::imwrite(path, colour)) throw std::runtime_error(path + ": cannot write the preview");
+}
+
+DepthImage read_depth_png(const std::string& path) {
+  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw std::runtime_error(path + ": cannot read the depth PNG");
+  if (m.type() != CV_16UC1) throw std::runtime_error(path + ": not a 16-bit single-channel PNG (depth in mm)");
+  DepthImage d;
+  d.width = m.cols;
+  d.height = m.rows;
+  d.mm.resize(static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(m.rows));
+  for (int v = 0; v < m.rows; ++v) {
+    std::memcpy(&d.mm[static_cast<std::size_t>(v) * static_cast<std::size_t>(m.cols)], m.ptr<std::uint16_t>(v),
+                static_cast<std::size_t>(m.cols) * sizeof(std::uint16_t));
+  }
+  return d;
+}
+
+}  // namespace copilot::sim
