@@ -14,3 +14,4 @@ function(copilot_bench source)
 endfunction()
 
 copilot_bench(physics_rtf_bench.cpp DEPS copilot_sim)
+copilot_bench(depth_render_bench.cpp DEPS copilot_sim)

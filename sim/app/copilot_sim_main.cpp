@@ -190,11 +190,12 @@ int cmd_render(const std::string& scenario_path, const std::string& sensor_name,
   char stem[128];
   std::snprintf(stem, sizeof stem, "%s/%s_t%.3f", out_dir.c_str(), mount.link.c_str(), t_s);
   sim::write_depth_png(d, std::string(stem) + ".png");
-  sim::write_depth_preview(d, params.max_range_m, std::string(stem) + "_preview.png");
+  sim::write_depth_preview(d, params.max_range_m, std::string(stem) + "_preview.png", sim::upright_quarter_turns(mount));
   std::printf("%s, sensor %s (%s preset), t = %.3f s:\n", scenario_path.c_str(), mount.link.c_str(),
               params.preset.c_str(), t_s);
   print_frame_stats(d);
-  std::printf("  wrote %s.png (16-bit mm, 0 = no return) and %s_preview.png\n", stem, stem);
+  std::printf("  wrote %s.png (16-bit mm, 0 = no return, the sensor's native image) and %s_preview.png (upright)\n",
+              stem, stem);
   return 0;
 }
 

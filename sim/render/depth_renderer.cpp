@@ -105,16 +105,22 @@ layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_material;
 uniform mat4 u_model;
+uniform mat3 u_normal_matrix;
 uniform mat4 u_view;
 uniform mat4 u_proj;
-out vec3 v_world;
-out vec3 v_normal;
+uniform mat4 u_proj_view;
+uniform vec3 u_cam_pos;
+out vec3 v_to_camera;
+out vec3 v_projector;
+flat out vec3 v_normal;
 flat out float v_material;
 out float v_zview;
 void main() {
   vec4 w = u_model * vec4(a_pos, 1.0);
-  v_world = w.xyz;
-  v_normal = mat3(transpose(inverse(u_model))) * a_normal;
+  // Affine in the world position, so interpolated exactly: the fragment only divides.
+  v_to_camera = u_cam_pos - w.xyz;
+  v_projector = (u_proj_view * w).xyz;
+  v_normal = normalize(u_normal_matrix * a_normal);
   v_material = a_material;
   vec4 e = u_view * w;
   v_zview = -e.z;
@@ -129,35 +135,29 @@ void main() { o_z = v_zview; }
 )";
 
 const char* kCameraFragment = R"(#version 330 core
-in vec3 v_world;
-in vec3 v_normal;
+in vec3 v_to_camera;
+in vec3 v_projector;
+flat in vec3 v_normal;
 flat in float v_material;
-uniform vec3 u_cam_pos;
-uniform mat4 u_proj_view;
 uniform vec4 u_proj_intr;
 uniform ivec2 u_proj_size;
 uniform sampler2D u_proj_depth;
 uniform int u_use_projector;
 layout(location = 0) out vec4 o_info;
 void main() {
-  vec3 n = normalize(v_normal);
-  vec3 d = normalize(u_cam_pos - v_world);
-  float c = abs(dot(n, d));
+  float c = abs(dot(v_normal, normalize(v_to_camera)));
   float lit = 1.0;
   if (u_use_projector == 1) {
-    vec4 e = u_proj_view * vec4(v_world, 1.0);
-    float z = -e.z;
+    float z = -v_projector.z;
     if (z <= 0.0) {
       lit = 0.0;
     } else {
-      float u = u_proj_intr.x * e.x / z + u_proj_intr.z;
-      float v = u_proj_intr.y * (-e.y) / z + u_proj_intr.w;
-      ivec2 t = ivec2(floor(u + 0.5), floor(v + 0.5));
+      vec2 uv = vec2(u_proj_intr.x * v_projector.x, -u_proj_intr.y * v_projector.y) / z + u_proj_intr.zw;
+      ivec2 t = ivec2(floor(uv + 0.5));
       if (t.x < 0 || t.y < 0 || t.x >= u_proj_size.x || t.y >= u_proj_size.y) {
         lit = 0.0;
       } else {
-        float zp = texelFetch(u_proj_depth, t, 0).r;
-        lit = (z <= zp + 0.01 + 0.02 * z) ? 1.0 : 0.0;
+        lit = (z <= texelFetch(u_proj_depth, t, 0).r + 0.01 + 0.02 * z) ? 1.0 : 0.0;
       }
     }
   }
@@ -448,8 +448,14 @@ struct DepthRenderer::Impl {
 
   void draw_scene(GLuint prog, bool glass) {
     const GLint model = glGetUniformLocation(prog, "u_model");
-    const Mat4f identity = Mat4f::Identity();
-    glUniformMatrix4fv(model, 1, GL_FALSE, identity.data());
+    const GLint normal = glGetUniformLocation(prog, "u_normal_matrix");
+    const auto set_model = [&](const Eigen::Matrix4d& M) {
+      const Mat4f Mf = M.cast<float>();
+      const Eigen::Matrix3f N = M.block<3, 3>(0, 0).inverse().transpose().cast<float>();
+      glUniformMatrix4fv(model, 1, GL_FALSE, Mf.data());
+      glUniformMatrix3fv(normal, 1, GL_FALSE, N.data());
+    };
+    set_model(Eigen::Matrix4d::Identity());
     glDrawElements(GL_TRIANGLES, opaque_count, GL_UNSIGNED_INT, nullptr);
     if (glass && glass_count > 0) {
       glDrawElements(GL_TRIANGLES, glass_count, GL_UNSIGNED_INT,
@@ -459,14 +465,12 @@ struct DepthRenderer::Impl {
       Eigen::Matrix4d M = pedestrian_models[i].matrix();
       M.block<3, 3>(0, 0) *= Eigen::DiagonalMatrix<double, 3>(pedestrians[i].radius_m, pedestrians[i].radius_m,
                                                                pedestrians[i].height_m);
-      const Mat4f Mf = M.cast<float>();
-      glUniformMatrix4fv(model, 1, GL_FALSE, Mf.data());
+      set_model(M);
       glDrawElements(GL_TRIANGLES, cylinder_count, GL_UNSIGNED_INT,
                      reinterpret_cast<void*>(static_cast<std::uintptr_t>(cylinder_first) * sizeof(std::uint32_t)));
     }
     if (has_chair && chair_count > 0) {
-      const Mat4f Mf = T_world_vehicle.matrix().cast<float>();
-      glUniformMatrix4fv(model, 1, GL_FALSE, Mf.data());
+      set_model(T_world_vehicle.matrix());
       glDrawElements(GL_TRIANGLES, chair_count, GL_UNSIGNED_INT,
                      reinterpret_cast<void*>(static_cast<std::uintptr_t>(chair_first) * sizeof(std::uint32_t)));
     }
@@ -546,6 +550,7 @@ void DepthRenderer::render(const Transform3<frame::World, frame::Sensor>& T_worl
     const Mat4f pproj = gl_projection(pin, n, f);
     glUniformMatrix4fv(glGetUniformLocation(m.projector_program, "u_view"), 1, GL_FALSE, view_proj.data());
     glUniformMatrix4fv(glGetUniformLocation(m.projector_program, "u_proj"), 1, GL_FALSE, pproj.data());
+    glUniformMatrix4fv(glGetUniformLocation(m.projector_program, "u_proj_view"), 1, GL_FALSE, view_proj.data());
     m.draw_scene(m.projector_program, m.options.glass_visible);
   }
 
@@ -584,16 +589,20 @@ void DepthRenderer::render(const Transform3<frame::World, frame::Sensor>& T_worl
   out.width = w;
   out.height = h;
   out.z_m.resize(pixels);
+  out.inv_z.resize(pixels);
   out.material.resize(pixels);
   out.cos_incidence.resize(pixels);
   out.lit.resize(pixels);
   const float fn2 = static_cast<float>(2.0 * f * n);
   const float fpn = static_cast<float>(f + n);
   const float fmn = static_cast<float>(f - n);
+  const float inv_fn2 = 1.0f / fn2;
   for (std::size_t i = 0; i < pixels; ++i) {
     const float d = m.depth_buffer[i];
     const bool hit = d < 1.0f;
-    out.z_m[i] = hit ? fn2 / (fpn - (2.0f * d - 1.0f) * fmn) : 0.0f;
+    const float denom = fpn - (2.0f * d - 1.0f) * fmn;
+    out.z_m[i] = hit ? fn2 / denom : 0.0f;
+    out.inv_z[i] = hit ? denom * inv_fn2 : 0.0f;
     out.material[i] = hit ? m.info_buffer[4 * i] : 0;
     out.cos_incidence[i] = m.info_buffer[4 * i + 1];
     out.lit[i] = m.info_buffer[4 * i + 2] > 127 ? 1 : 0;

@@ -28,6 +28,7 @@ struct RenderedView {
   int width{0};
   int height{0};
   std::vector<float> z_m;                 // optical-axis depth; 0 where nothing is in range
+  std::vector<float> inv_z;               // 1 / z_m (1/m), computed without a division; 0 where nothing
   std::vector<std::uint8_t> material;     // worlds::Material + 1; 0 where nothing
   std::vector<std::uint8_t> cos_incidence;  // |cos| of the angle between ray and surface normal, 0..255
   std::vector<std::uint8_t> lit;          // 1 if the projector illuminates the point (after the projector pass)

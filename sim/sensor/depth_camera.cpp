@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -49,13 +50,23 @@ void write_depth_png(const DepthImage& image, const std::string& path) {
   if (!cv::imwrite(path, m)) throw std::runtime_error(path + ": cannot write the depth PNG");
 }
 
-void write_depth_preview(const DepthImage& image, double max_depth_m, const std::string& path) {
+int upright_quarter_turns(const SensorMount& mount) {
+  // World up in the optical frame; image up is -v (optical -y).
+  const Eigen::Vector3d up = mount.T_vehicle_sensor.rotation().transpose() * Eigen::Vector3d::UnitZ();
+  if (std::abs(up.y()) >= std::abs(up.x())) return up.y() < 0.0 ? 0 : 2;
+  // Up along +u (image right): a quarter turn anticlockwise (three clockwise) brings it to the top.
+  return up.x() > 0.0 ? 3 : 1;
+}
+
+void write_depth_preview(const DepthImage& image, double max_depth_m, const std::string& path, int quarter_turns) {
   cv::Mat depth(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.mm.data()));
   cv::Mat scaled;
   depth.convertTo(scaled, CV_8UC1, -255.0 / (1000.0 * max_depth_m), 255.0);  // near bright, far dark
   cv::Mat colour;
   cv::applyColorMap(scaled, colour, cv::COLORMAP_JET);
   colour.setTo(cv::Scalar(0, 0, 0), depth == 0);
+  static constexpr cv::RotateFlags kTurns[] = {cv::ROTATE_90_CLOCKWISE, cv::ROTATE_180, cv::ROTATE_90_COUNTERCLOCKWISE};
+  if (quarter_turns % 4 != 0) cv::rotate(colour, colour, kTurns[(quarter_turns % 4) - 1]);
   if (!cv::imwrite(path, colour)) throw std::runtime_error(path + ": cannot write the preview");
 }
 

@@ -41,8 +41,11 @@ class SimulatedDepthSensor {
 // Throws std::invalid_argument listing the sensors if none matches.
 const SensorMount& find_sensor(const ChairModel& chair, const std::string& name);
 
-// A colourised preview of a depth frame (near red .. far blue, no return black) as an 8-bit BGR PNG.
-void write_depth_preview(const DepthImage& image, double max_depth_m, const std::string& path);
+// How many quarter turns clockwise make a mounted sensor's image upright (world up at the top).
+int upright_quarter_turns(const SensorMount& mount);
+// A colourised preview of a depth frame (near red .. far blue, no return black) as an 8-bit BGR PNG,
+// turned by quarter_turns clockwise (so a portrait-mounted sensor's picture stands upright).
+void write_depth_preview(const DepthImage& image, double max_depth_m, const std::string& path, int quarter_turns = 0);
 // The frame as a 16-bit PNG in millimetres.
 void write_depth_png(const DepthImage& image, const std::string& path);
 // Reads a 16-bit PNG in millimetres; throws std::runtime_error naming the file.

@@ -25,6 +25,18 @@ std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 double unit(std::uint64_t h) { return static_cast<double>(h & 0xFFFFFFFFULL) * (1.0 / 4294967296.0); }
+// An approximately standard normal draw from 64 random bits: the Irwin-Hall sum
+// of four 16-bit uniforms (exact mean and variance, tails cut at 3.5 sigma),
+// far cheaper than an exact sampler or a table lookup that misses the cache.
+double gaussian(std::uint64_t h) {
+  const auto a = static_cast<double>(h & 0xFFFF) + static_cast<double>((h >> 16) & 0xFFFF) +
+                 static_cast<double>((h >> 32) & 0xFFFF) + static_cast<double>(h >> 48);
+  constexpr double kScale = 1.7320508075688772 / 65536.0;  // sqrt(12 / 4) per unit uniform
+  return (a + 2.0) * kScale - 2.0 * 1.7320508075688772;
+}
+
+// Rounds a non-negative value to the nearest integer (std::round is a libm call on baseline x86-64).
+double round_positive(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
 // The Redwood model: 80 x 80 cells x 5 depth bins (1, 3, 5, 7, 9 m).
 std::vector<float> load_redwood(const std::string& path) {
@@ -70,6 +82,7 @@ struct StructuredLightSensor::Tables {
   std::vector<std::uint32_t> grid_cell;
   std::vector<float> grid_weight;  // 4 per pixel
   std::vector<float> grid;         // per frame
+  std::vector<std::uint16_t> level_mm;  // quantised disparity level k (1/8 px) -> depth in mm
 };
 
 StructuredLightParams structured_light_preset(std::string_view name) {
@@ -205,6 +218,16 @@ StructuredLightSensor::StructuredLightSensor(const DepthIntrinsics& intr, const 
     for (auto& v : t.pattern) v = static_cast<float>(v / std::max(rms, 1e-9));
   }
 
+  // Depth of each quantised disparity level, up to well past the nearest return.
+  const double fb = intr.fx_px * p.projector_baseline_m;
+  const auto levels = static_cast<std::size_t>(p.subpixel_steps * fb / 0.05) + 2;
+  t.level_mm.resize(levels);
+  t.level_mm[0] = 0;  // zero disparity: infinitely far, no return
+  for (std::size_t k = 1; k < levels; ++k) {
+    const double mm = std::round(1000.0 * fb * p.subpixel_steps / static_cast<double>(k));
+    t.level_mm[k] = mm >= 65535.0 ? 0 : static_cast<std::uint16_t>(mm);
+  }
+
   const double L = p.correlation_length_px;
   t.grid_w = static_cast<int>(std::ceil(w / L)) + 2;
   t.grid_h = static_cast<int>(std::ceil(h / L)) + 2;
@@ -289,6 +312,9 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   }
   const double ds = p.dropout_scale;
   const double es = p.edge_scale;
+  const bool redwood = p.distortion == DistortionModel::kRedwood;
+  const bool synthetic = p.distortion == DistortionModel::kSynthetic;
+  const double synthetic_gain = p.distortion_scale * p.synthetic_amplitude_per_m;
   const double cos_start = std::cos(p.grazing_start_deg * std::numbers::pi / 180.0);
   const double cos_full = std::cos(p.grazing_full_deg * std::numbers::pi / 180.0);
 
@@ -297,20 +323,22 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
       const auto i = static_cast<std::size_t>(v * w + u);
       double z = view.z_m[i];
       if (z <= 0.0) continue;
+      double inv_z = view.inv_z[i];
       const std::uint64_t hsh = mix64(key + (i + 1) * 0x9E3779B97F4A7C15ULL);
       // Depth discontinuities: the neighbour that differs most.
       if (p.edges) {
+        // A neighbour without a return is an edge; off the image there is no neighbour (the pixel itself).
+        const float* row = &view.z_m[static_cast<std::size_t>(v) * static_cast<std::size_t>(w)];
+        const float self = row[u];
+        const float zn[4] = {u > 0 ? row[u - 1] : self, u + 1 < w ? row[u + 1] : self, v > 0 ? row[u - w] : self,
+                             v + 1 < h ? row[u + w] : self};
         double z_other = z;
         double worst = 0.0;
-        const int nu[4] = {u - 1, u + 1, u, u};
-        const int nv[4] = {v, v, v - 1, v + 1};
-        for (int k = 0; k < 4; ++k) {
-          if (nu[k] < 0 || nv[k] < 0 || nu[k] >= w || nv[k] >= h) continue;
-          const double zn = view.z_m[static_cast<std::size_t>(nv[k] * w + nu[k])];
-          const double dz = zn > 0.0 ? std::abs(zn - z) : 1e9;
+        for (const float n : zn) {
+          const double dz = n > 0.0f ? std::abs(static_cast<double>(n) - z) : 1e9;
           if (dz > worst) {
             worst = dz;
-            z_other = zn;
+            z_other = n;
           }
         }
         if (worst > p.edge_threshold_m + p.edge_threshold_k * z) {
@@ -322,8 +350,10 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
           if (r < hole || (z_other <= 0.0 && r < fly)) continue;
           if (r < jit) {
             z = z_other;
+            inv_z = 1.0 / z;
           } else if (r < fly) {
             z = z + unit(mix64(h2)) * (z_other - z);
+            inv_z = 1.0 / z;
           }
         }
       }
@@ -345,16 +375,23 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
         keep *= c <= cos_full ? 0.0 : (c - cos_full) / (cos_start - cos_full);
       }
       if (unit(hsh) >= keep) continue;
-      // Irregular distortion: the depth this unit believes.
-      if (p.distortion != DistortionModel::kNone) {
-        const double m = distortion(u, v, z);
-        if (m <= 0.0) continue;
-        z /= m;
+      // Irregular distortion (the depth this unit believes is z / m), then
+      // disparity d = f b / (z / m).
+      double m = 1.0;
+      if (redwood) {
+        const float* bins = &t.redwood[5u * t.redwood_cell[i]];
+        const double b = std::clamp((z - 1.0) * 0.5, 0.0, 4.0);
+        const int k = std::min(3, static_cast<int>(b));
+        const double f = b - k;
+        if (bins[k] == 0.0f || bins[k + 1] == 0.0f) continue;
+        m = 1.0 + p.distortion_scale * ((1.0 - f) * bins[k] + f * bins[k + 1] - 1.0);
+      } else if (synthetic) {
+        m = 1.0 + synthetic_gain * z * t.pattern[i];
       }
-      // Disparity, noise, quantisation, back to depth.
-      double d = fb / z;
+      if (m <= 0.0) continue;
+      double d = fb * m * inv_z;
       if (p.noise) {
-        double n = t.gauss[hsh >> (64 - kGaussTableBits)];
+        double n = gaussian(mix64(hsh ^ 0x2545F4914F6CDD1DULL));
         if (smooth) {
           const std::uint32_t c0 = t.grid_cell[i];
           const float* wt = &t.grid_weight[4 * i];
@@ -364,9 +401,13 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
         }
         d += sigma_g * n;
       }
-      if (p.quantize) d = std::round(d / step) * step;
       if (d <= 0.0) continue;
-      const double mm = std::round(1000.0 * fb / d);
+      if (p.quantize) {
+        const auto k = static_cast<std::size_t>(d * p.subpixel_steps + 0.5);
+        out.mm[i] = k < t.level_mm.size() ? t.level_mm[k] : t.level_mm.back();
+        continue;
+      }
+      const double mm = round_positive(1000.0 * fb / d);
       out.mm[i] = mm >= 65535.0 ? 0 : static_cast<std::uint16_t>(mm);
     }
   }
