@@ -15,3 +15,4 @@ endfunction()
 
 copilot_bench(physics_rtf_bench.cpp DEPS copilot_sim)
 copilot_bench(depth_render_bench.cpp DEPS copilot_sim)
+copilot_bench(depth_realism.cpp DEPS copilot_sim)

@@ -40,8 +40,8 @@ struct StructuredLightParams {
   bool noise{true};
   double noise_k{1.43e-3};
   double noise_scale{1.0};
-  double noise_correlation{0.5};     // share of the disparity noise variance that is spatially smooth
-  double correlation_length_px{8.0};
+  double noise_correlation{0.6};     // share of the disparity noise variance that is spatially smooth
+  double correlation_length_px{16.0};
   bool quantize{true};
   double subpixel_steps{8.0};        // disparity quantised to 1/subpixel_steps px
   // Edges: where neighbouring depths differ by more than edge_threshold_m + edge_threshold_k * z.
@@ -58,7 +58,7 @@ struct StructuredLightParams {
   double min_range_m{0.35};
   double nominal_range_m{1.4};
   double max_range_m{4.0};
-  double far_dropout{0.3};           // dropout probability reached at max_range_m, linear from nominal
+  double far_dropout{0.05};          // extra dropout probability reached at max_range_m, linear from nominal
   // Irregular distortion.
   DistortionModel distortion{DistortionModel::kRedwood};
   double distortion_scale{1.0};
@@ -71,7 +71,7 @@ struct StructuredLightParams {
   bool grazing{true};
   double grazing_start_deg{65.0};    // dropout starts ...
   double grazing_full_deg{82.0};     // ... and is total here
-  double base_dropout{0.02};         // isolated holes inside surfaces
+  double base_dropout{0.08};         // holes inside surfaces (real frames: 7-12 %)
   double dropout_scale{1.0};         // scales every dropout probability
   double projector_baseline_m{0.075};
 };

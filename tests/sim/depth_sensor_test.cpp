@@ -180,11 +180,26 @@ TEST(StructuredLight, NothingReturnsUnderTheMinimumRange) {
   worlds::WorldGeometry g = wall_world(1.0);
   g.parts.push_back(box("near_box", {0.25, 0.0, 1.5}, {0.1, 0.2, 0.2}));
   for (const auto v : capture(g, edgy, 2).back().mm) EXPECT_TRUE(v == 0 || v >= 350) << v;
-  // Beyond the nominal range the data continue, thinning out.
-  const double at_1 = valid_fraction(capture(wall_world(1.0), p, 1).front());
-  const double at_35 = valid_fraction(capture(wall_world(3.5), p, 1).front());
-  EXPECT_GT(at_35, 0.3);
-  EXPECT_LT(at_35, at_1 - 0.1);
+  // Beyond the nominal range the data continue, thinning out (in the wall's middle, away
+  // from the distortion model's empty border cells).
+  const auto centre_returns = [&](double z) {
+    const auto frames = capture(wall_world(z), p, 4);
+    int n = 0, total = 0;
+    for (const auto& d : frames) {
+      for (int v = 140; v < 340; ++v) {
+        for (int u = 220; u < 420; ++u) {
+          n += d.at(u, v) ? 1 : 0;
+          ++total;
+        }
+      }
+    }
+    return static_cast<double>(n) / total;
+  };
+  const double at_1 = centre_returns(1.0);
+  const double at_35 = centre_returns(3.5);
+  std::printf("returns in the middle: %.3f at 1 m, %.3f at 3.5 m\n", at_1, at_35);
+  EXPECT_NEAR(at_1, 1.0 - p.base_dropout, 0.01);
+  EXPECT_NEAR(at_35, (1.0 - p.base_dropout) * (1.0 - p.far_dropout * (3.5 - 1.4) / (4.0 - 1.4)), 0.01);
   const DepthImage far = capture(wall_world(4.5), p, 1).front();
   int far_returns = 0;
   for (int v = 0; v < 400; ++v) {  // the wall; the floor shows below row ~400, 3.6-4 m away
