@@ -1,0 +1,4 @@
+# stack/perception: the paper's §4 (in progress: warp & fuse, occupancy histogram, VALIDATE-DOORS).
+copilot_library(copilot_perception
+  SOURCES warp_fuse.cpp occupancy_histogram.cpp door_validation.cpp
+  DEPS copilot_core)

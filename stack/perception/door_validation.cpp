@@ -1,0 +1,98 @@
+#include "stack/perception/door_validation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stack/core/yaml_params.h"
+
+namespace copilot {
+
+void load(ParamReader& r, DoorValidationParams& p) {
+  r.field("min_width_m", p.min_width_m);
+  r.field("max_width_m", p.max_width_m);
+  r.field("max_yaw_rad", p.max_yaw_rad);
+  r.field("free_depth_m", p.free_depth_m);
+  r.field("min_free_fraction", p.min_free_fraction);
+  r.field("floor_height_m", p.floor_height_m);
+  r.field("ceiling_height_m", p.ceiling_height_m);
+  r.field("min_obstacle_height_m", p.min_obstacle_height_m);
+  r.field("obstacle_depth_m", p.obstacle_depth_m);
+  r.ensure(p.min_width_m > 0.0 && p.min_width_m < p.max_width_m, "max_width_m", "must exceed min_width_m > 0");
+  r.ensure(p.max_yaw_rad > 0.0 && p.max_yaw_rad < 1.58, "max_yaw_rad", "must be in (0, pi/2)");
+  r.ensure(p.min_free_fraction >= 0.0 && p.min_free_fraction <= 1.0, "min_free_fraction", "must be in [0, 1]");
+}
+
+std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, const FusedDepth& d,
+                                          const DoorValidationParams& p, double floor_z_F) {
+  std::vector<DoorCandidate> out;
+  const Eigen::Vector2d origin = d.origin_vehicle_m.head<2>();
+  for (const DoorwayGap& g : gaps) {
+    DoorCandidate c;
+    DoorDetection& door = c.door;
+    door.left_m = g.left_m + origin;
+    door.right_m = g.right_m + origin;
+    const Eigen::Vector2d across = g.left_m - g.right_m;  // right jamb to left jamb
+    door.width_m = across.norm();
+    door.centre_m = 0.5 * (door.left_m + door.right_m);
+    door.normal = Eigen::Vector2d(across.y(), -across.x()).normalized();  // rotate -90 deg: away from the chair
+    if (door.normal.x() < 0.0) door.normal = -door.normal;
+    door.yaw_rad = std::atan2(door.normal.y(), door.normal.x());
+    if (door.width_m < p.min_width_m) {
+      c.rejection = DoorRejection::kTooNarrow;
+    } else if (door.width_m > p.max_width_m) {
+      c.rejection = DoorRejection::kTooWide;
+    } else if (std::abs(door.yaw_rad) > p.max_yaw_rad) {
+      c.rejection = DoorRejection::kYaw;
+    } else {
+      // Ray trace through the opening: every column between the jambs must see
+      // nothing standing closer than one chair length past the sill line.
+      // An obstacle is something with height: isolated flying pixels at the
+      // jambs' edges (mixed depths between jamb and background) do not block.
+      int free = 0, total = 0;
+      std::vector<float> band;
+      band.reserve(static_cast<std::size_t>(d.height));
+      for (int u = g.left_column + 1; u < g.right_column; ++u) {
+        const double t = static_cast<double>(u - g.left_column) / (g.right_column - g.left_column);
+        const Eigen::Vector2d sill = g.left_m + t * (g.right_m - g.left_m);  // F frame
+        band.clear();
+        for (int v = 0; v < d.height; ++v) {
+          const float x = d.at(u, v);
+          if (x <= 0.0f) continue;
+          const double h = d.z_at(v, x) - floor_z_F;
+          if (h < p.floor_height_m || h > p.ceiling_height_m) continue;
+          band.push_back(x);
+        }
+        std::sort(band.begin(), band.end());
+        double nearest = 1e9;
+        for (std::size_t i = 0, j = 0; i < band.size(); ++i) {
+          // Pixels within obstacle_depth_m behind band[i], and the height they stand.
+          while (j < band.size() && band[j] < band[i] + p.obstacle_depth_m) ++j;
+          double height = 0.0;
+          for (std::size_t k = i; k < j; ++k) height += band[k] / d.fy_px;
+          if (height >= p.min_obstacle_height_m) {
+            nearest = band[i];
+            break;
+          }
+        }
+        ++total;
+        // Past the sill by free_depth_m along the door normal, measured along the ray's forward axis.
+        const double needed = sill.x() + p.free_depth_m * door.normal.x();
+        free += nearest > needed ? 1 : 0;
+      }
+      if (total == 0 || free < p.min_free_fraction * total) c.rejection = DoorRejection::kBlocked;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::optional<DoorDetection> nearest_door(const std::vector<DoorCandidate>& candidates) {
+  std::optional<DoorDetection> best;
+  for (const auto& c : candidates) {
+    if (c.rejection != DoorRejection::kNone) continue;
+    if (!best || c.door.centre_m.norm() < best->centre_m.norm()) best = c.door;
+  }
+  return best;
+}
+
+}  // namespace copilot

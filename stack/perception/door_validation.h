@@ -1,0 +1,56 @@
+#pragma once
+// VALIDATE-DOORS (CoPilot §4.3.3, Algorithm 1): boundary pairs whose width is
+// an ADA clear width (0.82-1.62 m), whose normal is within +-45 deg of the
+// chair's heading, and beyond whose sill the whole footprint has free space
+// (by ray tracing I_D through the opening); the nearest one is the door.
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stack/perception/occupancy_histogram.h"
+
+namespace copilot {
+
+class ParamReader;
+
+struct DoorValidationParams {
+  double min_width_m{0.82};          // ADA minimum clear width
+  double max_width_m{1.62};          // ADA maximum
+  double max_yaw_rad{0.785398};      // door normal vs chair heading (45 deg)
+  double free_depth_m{0.99};         // free space needed past the sill: one chair length
+  double min_free_fraction{0.9};     // of the opening's columns (noise leaves holes)
+  double floor_height_m{0.10};       // the obstacle band for the ray trace ...
+  double ceiling_height_m{1.90};     // ... from floor to header
+  double min_obstacle_height_m{0.15};  // what blocks: this much height within ...
+  double obstacle_depth_m{0.10};       // ... this depth (flying pixels are scattered and do not)
+};
+void load(ParamReader& r, DoorValidationParams& p);
+
+// A validated door, in the vehicle frame.
+struct DoorDetection {
+  Eigen::Vector2d centre_m{Eigen::Vector2d::Zero()};  // middle of the opening at the jambs
+  Eigen::Vector2d normal{Eigen::Vector2d::UnitX()};   // through the door, away from the chair
+  double width_m{0.0};
+  double yaw_rad{0.0};                                // of the normal, vehicle frame
+  Eigen::Vector2d left_m{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d right_m{Eigen::Vector2d::Zero()};
+};
+
+// Why a gap was not a door, for diagnostics and tests.
+enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked };
+
+struct DoorCandidate {
+  DoorDetection door;
+  DoorRejection rejection{DoorRejection::kNone};
+};
+
+// Validates every gap; candidates come back in the order of `gaps`.
+std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, const FusedDepth& depth,
+                                          const DoorValidationParams& params, double floor_z_F);
+
+// The nearest valid door, if any.
+std::optional<DoorDetection> nearest_door(const std::vector<DoorCandidate>& candidates);
+
+}  // namespace copilot

@@ -1,0 +1,61 @@
+#pragma once
+// Doorway boundaries from the occupancy histogram (CoPilot §4.3.2, eq. (5)):
+// per column of I_D, the median depth of what stands between the floor and the
+// ceiling, the pixels near that median, and the height they add up to; a column
+// whose height passes a minimum is an obstacle boundary at the median depth.
+// Doorway boundaries are where the boundary steps far (into the opening) and
+// back near again: the jambs.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stack/perception/warp_fuse.h"
+
+namespace copilot {
+
+class ParamReader;
+
+struct HistogramParams {
+  double floor_height_m{0.10};     // pixels lower than this above the floor are floor
+  double ceiling_height_m{1.90};   // and higher than this ceiling, header or lintel
+  double depth_tolerance_m{0.04};  // a pixel is "at the median" within this ...
+  double depth_tolerance_k{0.02};  // ... plus this fraction of the median
+  double min_height_m{0.5};        // accumulated height that makes a column an obstacle boundary
+  double max_range_m{4.5};         // farther returns are ignored
+  double jump_m{0.35};             // depth step from a jamb into the opening
+  int jamb_skip_columns{0};        // columns next to an opening left out when placing the jamb
+  int jamb_columns{12};            // the columns beyond those whose near (20th-percentile) depth places the jamb
+};
+void load(ParamReader& r, HistogramParams& p);
+
+// One column of I_D: an obstacle boundary at (x, y) in F's ground plane, or none.
+struct ColumnBoundary {
+  bool valid{false};
+  double x_m{0.0};       // forward, F frame
+  double y_m{0.0};       // left, F frame
+  double height_m{0.0};  // accumulated height at the median depth
+  double slope{0.0};     // the column's ray: y = slope * x
+};
+
+// Per column (u = 0 .. width-1). floor_z_F: the floor's height in F (F's origin height, negated).
+void occupancy_histogram(const FusedDepth& depth, const HistogramParams& params, double floor_z_F,
+                         std::vector<ColumnBoundary>& out);
+
+// A pair of boundaries with an opening between them, before validation.
+struct DoorwayGap {
+  int left_column{0};   // the near boundary left of the opening (smaller u)
+  int right_column{0};  // the near boundary right of it
+  Eigen::Vector2d left_m{Eigen::Vector2d::Zero()};   // F ground plane (x forward, y left)
+  Eigen::Vector2d right_m{Eigen::Vector2d::Zero()};
+};
+
+// The openings in a row of column boundaries: runs of columns without a
+// boundary, or with one farther than both sides by more than jump_m. Each
+// jamb's lateral position is where the last column before the opening meets
+// it; its depth is the near (20th-percentile) depth of the jamb_columns
+// columns beside it: seen at an angle, the doorway's reveal shows there, behind
+// the wall face that is the door plane.
+std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& columns, const HistogramParams& params);
+
+}  // namespace copilot

@@ -1,0 +1,72 @@
+#pragma once
+// Warp & fuse (CoPilot §4.2): both sensors' depth frames, back-projected to 3D,
+// moved into the common frame F (the vehicle's orientation, origin midway
+// between the sensors) and projected into F's own depth image I_D with
+// nearest-neighbour placement, the closer point winning. With the chair on
+// level floor F is gravity-aligned, so a vertical edge in the world is a
+// vertical column of I_D.
+
+#include <cstdint>
+#include <vector>
+
+#include "stack/core/chair_model.h"
+#include "stack/core/depth_image.h"
+#include "stack/core/pose.h"
+
+namespace copilot {
+
+class ParamReader;
+
+// F's virtual pinhole camera: looks along F's +x, image u to the right (-y), v down (-z).
+struct FusedImageParams {
+  int width_px{320};
+  int height_px{240};
+  double hfov_deg{80.0};  // horizontal field of view, centred
+  double up_deg{25.0};    // above the horizon at the top row
+  double down_deg{42.0};  // below the horizon at the bottom row
+  int stride{1};          // use every stride-th sensor pixel in u and v
+};
+void load(ParamReader& r, FusedImageParams& p);
+
+// I_D: forward distance along F's x (m) per pixel, 0 where nothing was seen.
+struct FusedDepth {
+  int width{0};
+  int height{0};
+  double fx_px{0}, fy_px{0}, cx_px{0}, cy_px{0};
+  Eigen::Vector3d origin_vehicle_m{Eigen::Vector3d::Zero()};  // F's origin in the vehicle frame
+  std::vector<float> x_m;
+
+  float at(int u, int v) const { return x_m[static_cast<std::size_t>(v * width + u)]; }
+  // The lateral (y) and vertical (z) F coordinates of pixel (u, v) at forward distance x.
+  double y_at(int u, double x) const { return -(u - cx_px) / fx_px * x; }
+  double z_at(int v, double x) const { return -(v - cy_px) / fy_px * x; }
+  // The pixel column through lateral offset y at forward distance x (may be off the image).
+  double column_of(double x, double y) const { return cx_px - fx_px * y / x; }
+};
+
+class WarpFuse {
+ public:
+  // Precomputes each sensor pixel's ray in F. sensors: the chair's mounts, in
+  // the order their frames will be passed to fuse().
+  WarpFuse(const std::vector<SensorMount>& sensors, const FusedImageParams& params = {});
+
+  // Fuses one frame per sensor (same order as the constructor); a frame of the
+  // wrong size is skipped and counted, never read out of bounds.
+  void fuse(const std::vector<const DepthImage*>& frames, FusedDepth& out);
+  const FusedDepth& geometry() const { return template_; }
+  std::uint64_t rejected_frames() const { return rejected_; }
+
+ private:
+  struct SensorRays {
+    int width{0};
+    int height{0};
+    Eigen::Vector3f origin_F;          // sensor centre in F
+    std::vector<Eigen::Vector3f> ray;  // per pixel, F frame, scaled so that depth z multiplies it
+  };
+  FusedImageParams params_;
+  std::vector<SensorRays> sensors_;
+  FusedDepth template_;
+  std::uint64_t rejected_{0};
+};
+
+}  // namespace copilot

@@ -1,0 +1,144 @@
+// Warp & fuse, the occupancy histogram and VALIDATE-DOORS on simulated frames
+// from both chair sensors (the simulator is the test's fixture; the stack code
+// under test does not know it).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/render/depth_renderer.h"
+#include "sim/sensor/depth_camera.h"
+#include "stack/perception/door_validation.h"
+#include "stack/perception/occupancy_histogram.h"
+#include "stack/perception/warp_fuse.h"
+#include "worlds/world_geometry.h"
+
+namespace copilot {
+namespace {
+
+const ChairModel& chair() {
+  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
+  return m;
+}
+
+struct Seen {
+  FusedDepth fused;
+  std::vector<ColumnBoundary> columns;
+  std::vector<DoorCandidate> candidates;
+  std::optional<DoorDetection> door;
+  Transform2<frame::World, frame::Vehicle> T_world_vehicle;
+};
+
+Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::uint64_t frame = 0) {
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  sim::RendererOptions ro;
+  ro.glass_visible = s.glass_returns == worlds::GlassReturns::kNone;
+  sim::DepthRenderer renderer(s, g, &chair(), ro);
+  const Transform3<frame::World, frame::Vehicle> T(rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0),
+                                                   Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0));
+  std::vector<DepthImage> frames(chair().sensors.size());
+  std::vector<const DepthImage*> ptrs;
+  for (std::size_t k = 0; k < chair().sensors.size(); ++k) {
+    sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset(preset), s.seed);
+    sensor.capture(T, 0.0, frame, frames[k]);
+    ptrs.push_back(&frames[k]);
+  }
+  Seen seen;
+  WarpFuse fuse(chair().sensors);
+  fuse.fuse(ptrs, seen.fused);
+  const double floor_z = -seen.fused.origin_vehicle_m.z();
+  const HistogramParams hp;
+  occupancy_histogram(seen.fused, hp, floor_z, seen.columns);
+  seen.candidates = validate_doors(find_gaps(seen.columns, hp), seen.fused, DoorValidationParams{}, floor_z);
+  seen.door = nearest_door(seen.candidates);
+  seen.T_world_vehicle = T.planar();
+  return seen;
+}
+
+worlds::Scenario doorway(double width_m, double x, double y, double yaw_deg) {
+  worlds::Scenario s;
+  s.seed = 3;
+  s.layout = worlds::Layout::kDoorway;
+  s.doorway.width_m = width_m;
+  s.beyond.type = worlds::Beyond::kRoom;
+  s.chair = {x, y, yaw_deg};
+  return s;
+}
+
+TEST(WarpFuse, AVerticalEdgeIsAVerticalColumn) {
+  worlds::Scenario s;
+  s.layout = worlds::Layout::kCorridor;
+  s.gap_m = 20.0;
+  s.chair = {0.0, 0.0, 0.0};
+  s.clutter.push_back({worlds::ClutterKind::kBox, {2.0, 0.3, 0.0}, {0.2, 0.2, 2.0}, worlds::Material::kMatte});
+  const Seen seen = look(s, "ideal");
+  // The pole's left edge: in every row where it is seen, the first column at ~1.9 m from the
+  // vehicle origin, 1.6 m from F's (0.3 m ahead of it, between the sensors).
+  std::vector<int> edge;
+  for (int v = 0; v < seen.fused.height; ++v) {
+    const double h = seen.fused.z_at(v, 1.6) + seen.fused.origin_vehicle_m.z();
+    if (h < 0.3 || h > 1.9) continue;  // the pole, not the floor 1.6 m ahead
+    for (int u = 0; u < seen.fused.width; ++u) {
+      const float x = seen.fused.at(u, v);
+      if (x > 1.55f && x < 1.65f) {
+        edge.push_back(u);
+        break;
+      }
+    }
+  }
+  ASSERT_GT(edge.size(), 80u);
+  const auto [lo, hi] = std::minmax_element(edge.begin(), edge.end());
+  EXPECT_LE(*hi - *lo, 1) << "the edge wanders over columns " << *lo << ".." << *hi;
+  // And it is where the geometry says: y = 0.4 m (the box's left face) at x = 1.9 m.
+  const double expected = seen.fused.column_of(1.9 - seen.fused.origin_vehicle_m.x(), 0.4);
+  EXPECT_NEAR(*lo, expected, 1.5);
+}
+
+TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
+  // Head-on and moderately oblique views with both jambs in the sensors' fields of view.
+  for (const auto& [width, x, y, yaw] : {std::tuple{0.90, -2.0, 0.0, 0.0}, std::tuple{0.85, -1.6, 0.3, 10.0},
+                                         std::tuple{1.20, -2.8, -0.5, 10.0}, std::tuple{0.83, -1.5, 0.0, 0.0},
+                                         std::tuple{1.0, -2.5, 0.6, -8.0}}) {
+    const worlds::Scenario s = doorway(width, x, y, yaw);
+    const Seen seen = look(s);
+    ASSERT_TRUE(seen.door.has_value()) << "no door at width " << width << " from (" << x << ", " << y << ", " << yaw << ")";
+    const DoorDetection& d = *seen.door;
+    const Eigen::Vector2d centre_world = seen.T_world_vehicle * d.centre_m;
+    const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
+    std::printf("width %.2f from (%.1f, %.1f, %.0f deg): measured %.3f m, centre (%.3f, %.3f), yaw %.1f deg\n", width,
+                x, y, yaw, d.width_m, centre_world.x(), centre_world.y(), yaw_world * 180 / std::numbers::pi);
+    EXPECT_NEAR(d.width_m, width, 0.04);
+    EXPECT_NEAR(centre_world.x(), 0.0, 0.05);
+    EXPECT_NEAR(centre_world.y(), 0.0, 0.04);
+    // Today's accuracy (issue 5 asks for 2 cm / 3 cm / 3 deg over the paper set): seen at an
+    // angle, a jamb's reveal pulls its depth back by up to ~7 cm.
+    EXPECT_NEAR(yaw_world, 0.0, 6.0 * std::numbers::pi / 180.0);
+  }
+}
+
+TEST(DoorDetection, ImpassableGapsAndBlockedDoorsAreNotOffered) {
+  // A 0.70 m doorway: a gap, but too narrow.
+  const Seen narrow = look(doorway(0.70, -2.0, 0.0, 0.0));
+  EXPECT_FALSE(narrow.door.has_value());
+  bool saw_narrow = false;
+  for (const auto& c : narrow.candidates) saw_narrow |= c.rejection == DoorRejection::kTooNarrow;
+  EXPECT_TRUE(saw_narrow);
+  // A wide doorway with a box standing right behind it.
+  worlds::Scenario blocked = doorway(1.0, -2.0, 0.0, 0.0);
+  blocked.beyond.type = worlds::Beyond::kObstruction;
+  blocked.beyond.obstruction_xy_m = {0.6, 0.0};
+  blocked.beyond.obstruction_size_m = {0.4, 1.6, 1.2};
+  const Seen b = look(blocked);
+  EXPECT_FALSE(b.door.has_value());
+  // Two file cabinets 0.6 m apart.
+  worlds::Scenario cab;
+  cab.seed = 2;
+  cab.layout = worlds::Layout::kCabinetGap;
+  cab.gap_m = 0.6;
+  cab.chair = {-2.0, 0.0, 0.0};
+  EXPECT_FALSE(look(cab).door.has_value());
+}
+
+}  // namespace
+}  // namespace copilot
