@@ -1,4 +1,4 @@
-# stack/perception: the paper's §4 (in progress: warp & fuse, occupancy histogram, VALIDATE-DOORS).
+# stack/perception: the paper's §4 (in progress: warp & fuse, occupancy histogram, VALIDATE-DOORS, door tracker).
 copilot_library(copilot_perception
-  SOURCES warp_fuse.cpp occupancy_histogram.cpp door_validation.cpp
+  SOURCES warp_fuse.cpp occupancy_histogram.cpp door_validation.cpp door_tracker.cpp
   DEPS copilot_core)
