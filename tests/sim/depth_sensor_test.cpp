@@ -179,7 +179,8 @@ TEST(StructuredLight, NothingReturnsUnderTheMinimumRange) {
   edgy.edge_hole_probability = 0.0;
   worlds::WorldGeometry g = wall_world(1.0);
   g.parts.push_back(box("near_box", {0.25, 0.0, 1.5}, {0.1, 0.2, 0.2}));
-  for (const auto v : capture(g, edgy, 2).back().mm) EXPECT_TRUE(v == 0 || v >= 350) << v;
+  const auto edgy_frames = capture(g, edgy, 2);  // (a range-for over a temporary's member would dangle)
+  for (const auto v : edgy_frames.back().mm) EXPECT_TRUE(v == 0 || v >= 350) << v;
   // Beyond the nominal range the data continue, thinning out (in the wall's middle, away
   // from the distortion model's empty border cells).
   const auto centre_returns = [&](double z) {
