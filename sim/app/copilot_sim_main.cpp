@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "sim/drive_episode.h"
+#include "sim/eval_detection.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "sim/top_down_view.h"
@@ -246,6 +247,40 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
   return 0;
 }
 
+int cmd_eval_detection(const std::string& dir, const std::string& detector, const std::string& json_path,
+                       const std::string& urdf, const sim::StructuredLightParams& params) {
+  if (detector != "histogram") {
+    throw std::runtime_error("--detector '" + detector + "': only 'histogram' exists so far (the feature detector is issue 5's next step)");
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::runtime_error(dir + ": no scenario files (*.yaml)");
+  std::vector<worlds::Scenario> scenarios;
+  for (const auto& f : files) scenarios.push_back(worlds::load_scenario(f));
+  const ChairModel chair = load_chair_model(urdf);
+  sim::EvalDetectionParams ep;
+  ep.sensor = params;
+  const auto results = sim::evaluate_detection(scenarios, chair, ep);
+  const sim::EvalSummary s = sim::summarize(results);
+  std::printf("%zu scenarios from %s, %d poses, detector %s, sensor %s\n", scenarios.size(), dir.c_str(), s.poses,
+              detector.c_str(), params.preset.c_str());
+  std::printf("  recall, door in view at %.0f-%.0f m: %d / %d = %.1f %%\n", ep.min_distance_m, ep.max_distance_m, s.true_positives,
+              s.positives_in_range, 100.0 * s.recall());
+  std::printf("  false positives:          %d (wrong opening or no door there)\n", s.false_positives);
+  std::printf("  impassable scenes offered: %d of %d poses\n", s.negatives_offered, s.negatives);
+  std::printf("  median |error|: width %.1f cm, centre %.1f cm, yaw %.1f deg\n", 100 * s.median_width_error_m,
+              100 * s.median_centre_error_m, s.median_yaw_error_rad * 180.0 / std::numbers::pi);
+  if (!json_path.empty()) {
+    std::ofstream out = open_out(json_path);
+    sim::write_eval_json(out, s, results);
+    std::printf("  per pose: %s\n", json_path.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -319,11 +354,22 @@ int main(int argc, char** argv) {
   wall->add_option("--out", out_dir, "output folder")->required();
   add_sensor_options(wall);
 
+  std::string scenarios_dir;
+  std::string detector = "histogram";
+  std::string json_path;
+  auto* eval = app.add_subcommand("eval-detection", "score the stack's door detection on rendered scenarios: recall, false positives, errors");
+  eval->add_option("--scenarios", scenarios_dir, "folder of scenario YAMLs (copilot-sim generate)")->required()->check(CLI::ExistingDirectory);
+  eval->add_option("--detector", detector, "histogram (features: not yet)")->capture_default_str();
+  eval->add_option("--json", json_path, "write the summary and every pose's result as JSON");
+  eval->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
+  eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);
+    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, urdf, sensor_params(preset, "", ""));
     if (*render) return cmd_render(scenario, sensor, time_s, out_dir, urdf, sensor_params(preset, sensor_config, distortion), frame);
     if (*wall) {
       return cmd_wall_capture(sensor, depths, tilt_deg, frames, out_dir, urdf, sensor_params(preset, sensor_config, distortion),

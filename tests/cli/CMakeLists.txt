@@ -79,3 +79,11 @@ set_tests_properties(cli.sim_wall_capture PROPERTIES PASS_REGULAR_EXPRESSION "wa
 add_test(NAME cli.sim_wall_capture_index COMMAND ${CMAKE_COMMAND} -E cat ${OUT}/walls/captures.yaml)
 set_tests_properties(cli.sim_wall_capture_index PROPERTIES DEPENDS cli.sim_wall_capture
   PASS_REGULAR_EXPRESSION "file: wall_1.50m_tilt\\+10.0_01.png, distance_m: 1.5, tilt_deg: 10")
+
+add_test(NAME cli.sim_eval_detection_generate COMMAND ${SIM} generate --profile paper --count 3 --seed 2 --out ${OUT}/eval_paper)
+add_test(NAME cli.sim_eval_detection COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --json ${OUT}/eval.json)
+set_tests_properties(cli.sim_eval_detection PROPERTIES DEPENDS cli.sim_eval_detection_generate
+  PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector histogram.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+")
+add_test(NAME cli.sim_eval_detection_bad_detector COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector features)
+set_tests_properties(cli.sim_eval_detection_bad_detector PROPERTIES DEPENDS cli.sim_eval_detection_generate
+  PASS_REGULAR_EXPRESSION "--detector 'features': only 'histogram' exists so far")
