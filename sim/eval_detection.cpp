@@ -91,7 +91,7 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
       r.expected = positive;
       r.detected = door.has_value();
       if (!door) {
-        static constexpr const char* kWhy[] = {"", "narrow", "wide", "yaw", "blocked"};
+        static constexpr const char* kWhy[] = {"", "narrow", "wide", "yaw", "blocked", "no wall"};
         for (const auto& c : candidates) {
           char buf[48];
           std::snprintf(buf, sizeof buf, "%s%s %.3f m", r.why.empty() ? "" : ", ", kWhy[static_cast<int>(c.rejection)],

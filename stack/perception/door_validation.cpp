@@ -17,10 +17,33 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("ceiling_height_m", p.ceiling_height_m);
   r.field("min_obstacle_height_m", p.min_obstacle_height_m);
   r.field("obstacle_depth_m", p.obstacle_depth_m);
+  r.field("thin_obstacle_fraction", p.thin_obstacle_fraction);
+  r.field("edge_margin_fraction", p.edge_margin_fraction);
+  r.field("thin_obstacle_lead_m", p.thin_obstacle_lead_m);
+  r.field("max_wall_angle_rad", p.max_wall_angle_rad);
   r.ensure(p.min_width_m > 0.0 && p.min_width_m < p.max_width_m, "max_width_m", "must exceed min_width_m > 0");
   r.ensure(p.max_yaw_rad > 0.0 && p.max_yaw_rad < 1.58, "max_yaw_rad", "must be in (0, pi/2)");
   r.ensure(p.min_free_fraction >= 0.0 && p.min_free_fraction <= 1.0, "min_free_fraction", "must be in [0, 1]");
 }
+
+namespace {
+
+// A doorway is an opening in a wall: beside at least one jamb the boundaries
+// run along the door line. The other side may show a leaf swung towards the
+// chair, or lie at the image edge; a corridor's side walls fail on both, and
+// free-standing posts (table legs) have no wall at all.
+bool walls_beside(const DoorwayGap& g, const DoorValidationParams& p) {
+  const Eigen::Vector2d line = (g.left_m - g.right_m).normalized();  // right jamb to left jamb
+  const double min_cos = std::cos(p.max_wall_angle_rad);
+  int aligned = 0;
+  for (const auto& [dir, along] : {std::pair{g.left_wall_dir, line}, std::pair{g.right_wall_dir, Eigen::Vector2d(-line)}}) {
+    if (dir.isZero()) continue;
+    aligned += dir.dot(along) > min_cos ? 1 : 0;
+  }
+  return aligned > 0;
+}
+
+}  // namespace
 
 std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, const FusedDepth& d,
                                           const DoorValidationParams& p, double floor_z_F) {
@@ -43,12 +66,16 @@ std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, c
       c.rejection = DoorRejection::kTooWide;
     } else if (std::abs(door.yaw_rad) > p.max_yaw_rad) {
       c.rejection = DoorRejection::kYaw;
+    } else if (!walls_beside(g, p)) {
+      c.rejection = DoorRejection::kNoWall;
     } else {
       // Ray trace through the opening: every column between the jambs must see
       // nothing standing closer than one chair length past the sill line.
       // An obstacle is something with height: isolated flying pixels at the
       // jambs' edges (mixed depths between jamb and background) do not block.
-      int free = 0, total = 0;
+      int free = 0, total = 0, thin = 0, middle = 0;
+      const int span = g.right_column - g.left_column;
+      const int margin = static_cast<int>(p.edge_margin_fraction * span);
       std::vector<float> band;
       band.reserve(static_cast<std::size_t>(d.height));
       for (int u = g.left_column + 1; u < g.right_column; ++u) {
@@ -78,7 +105,14 @@ std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, c
         // Past the sill by free_depth_m along the door normal, measured along the ray's forward axis.
         const double needed = sill.x() + p.free_depth_m * door.normal.x();
         free += nearest > needed ? 1 : 0;
+        if (u > g.left_column + margin && u < g.right_column - margin) {
+          ++middle;
+          int inside = 0;
+          for (const float x : band) inside += (x > sill.x() - p.thin_obstacle_lead_m && x < needed) ? 1 : 0;
+          thin += inside >= 1 ? 1 : 0;
+        }
       }
+      if (middle > 0 && thin >= p.thin_obstacle_fraction * middle) free = 0;
       if (total == 0 || free < p.min_free_fraction * total) c.rejection = DoorRejection::kBlocked;
     }
     out.push_back(c);

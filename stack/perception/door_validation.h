@@ -25,6 +25,13 @@ struct DoorValidationParams {
   double ceiling_height_m{1.90};     // ... from floor to header
   double min_obstacle_height_m{0.15};  // what blocks: this much height within ...
   double obstacle_depth_m{0.10};       // ... this depth (flying pixels are scattered and do not)
+  // A thin structure across the opening (a table top): in-band returns inside the free
+  // space in this share of the opening's middle columns (the edges have flying pixels).
+  double thin_obstacle_fraction{0.3};
+  double edge_margin_fraction{0.15};   // of the opening's columns on each side left out of that test
+  double thin_obstacle_lead_m{0.15};   // ... counted from this far in front of the sill line (a table's top
+                                       // overhangs its legs; a door's opening has nothing there below the header)
+  double max_wall_angle_rad{0.61};     // the wall beside a jamb vs the door line (35 deg): else no wall
 };
 void load(ParamReader& r, DoorValidationParams& p);
 
@@ -39,7 +46,7 @@ struct DoorDetection {
 };
 
 // Why a gap was not a door, for diagnostics and tests.
-enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked };
+enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall };
 
 struct DoorCandidate {
   DoorDetection door;

@@ -17,6 +17,7 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("jump_m", p.jump_m);
   r.field("jamb_columns", p.jamb_columns);
   r.field("jamb_skip_columns", p.jamb_skip_columns);
+  r.field("wall_run_m", p.wall_run_m);
   r.ensure(p.jamb_skip_columns >= 0 && p.jamb_skip_columns <= 50, "jamb_skip_columns", "must be in 0..50");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
   r.ensure(p.floor_height_m < p.ceiling_height_m, "ceiling_height_m", "must exceed floor_height_m");
@@ -93,7 +94,22 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       const double x = xs[xs.size() / 5];
       return Eigen::Vector2d(x, c[edge].y_m);
     };
-    gaps.push_back({static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)});
+    // The wall beside each jamb: from the jamb to the farthest boundary within wall_run_m of it.
+    const auto wall = [&](std::size_t edge, int step, const Eigen::Vector2d& from) {
+      Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+      for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(n); k += step) {
+        const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
+        if (!b.valid) continue;
+        const Eigen::Vector2d d = Eigen::Vector2d(b.x_m, b.y_m) - from;
+        if (d.norm() > p.wall_run_m) break;
+        if (d.norm() > 0.5 * p.wall_run_m) dir = d.normalized();
+      }
+      return dir;
+    };
+    DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
+    gap.left_wall_dir = wall(left, -1, gap.left_m);
+    gap.right_wall_dir = wall(right, +1, gap.right_m);
+    gaps.push_back(gap);
     left = right - 1;
   }
   return gaps;

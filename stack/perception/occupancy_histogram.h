@@ -26,6 +26,7 @@ struct HistogramParams {
   double jump_m{0.35};             // depth step from a jamb into the opening
   int jamb_skip_columns{0};        // columns next to an opening left out when placing the jamb
   int jamb_columns{12};            // the columns beyond those whose near (20th-percentile) depth places the jamb
+  double wall_run_m{0.25};         // how far beside a jamb the wall's direction is measured
 };
 void load(ParamReader& r, HistogramParams& p);
 
@@ -48,6 +49,10 @@ struct DoorwayGap {
   int right_column{0};  // the near boundary right of it
   Eigen::Vector2d left_m{Eigen::Vector2d::Zero()};   // F ground plane (x forward, y left)
   Eigen::Vector2d right_m{Eigen::Vector2d::Zero()};
+  // Where the boundaries run beside each jamb (unit vectors pointing away from the
+  // opening; zero if too little was seen): along the wall for a doorway.
+  Eigen::Vector2d left_wall_dir{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d right_wall_dir{Eigen::Vector2d::Zero()};
 };
 
 // The openings in a row of column boundaries: runs of columns without a

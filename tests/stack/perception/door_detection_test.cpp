@@ -138,6 +138,19 @@ TEST(DoorDetection, ImpassableGapsAndBlockedDoorsAreNotOffered) {
   cab.gap_m = 0.6;
   cab.chair = {-2.0, 0.0, 0.0};
   EXPECT_FALSE(look(cab).door.has_value());
+  // A table whose legs stand 1.2 m apart (its top would meet the armrests), and an open corridor.
+  worlds::Scenario table;
+  table.seed = 4;
+  table.layout = worlds::Layout::kTable;
+  table.gap_m = 1.2;
+  table.chair = {-2.2, 0.1, 5.0};
+  EXPECT_FALSE(look(table).door.has_value());
+  worlds::Scenario corridor;
+  corridor.seed = 5;
+  corridor.layout = worlds::Layout::kCorridor;
+  corridor.gap_m = 1.2;
+  corridor.chair = {-2.0, 0.0, 0.0};
+  EXPECT_FALSE(look(corridor).door.has_value());
 }
 
 }  // namespace
