@@ -1,0 +1,105 @@
+// The stack's door detection per frame pair on one core: warp & fuse of two VGA
+// frames, the occupancy histogram, finding the openings, VALIDATE-DOORS, and the
+// whole pipeline. Frames are rendered once (carmine-1.09) from a generated paper scene.
+//   build/bench/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <numbers>
+
+#include "sim/render/depth_renderer.h"
+#include "sim/sensor/depth_camera.h"
+#include "stack/perception/door_validation.h"
+#include "stack/perception/occupancy_histogram.h"
+#include "stack/perception/warp_fuse.h"
+#include "worlds/world_geometry.h"
+
+namespace {
+
+using namespace copilot;
+
+struct Frames {
+  ChairModel chair = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
+  std::vector<DepthImage> images;
+  std::vector<const DepthImage*> ptrs;
+  Frames() {
+    worlds::Scenario s;
+    s.seed = 3;
+    s.layout = worlds::Layout::kDoorway;
+    s.doorway.width_m = 0.9;
+    s.chair = {-2.0, 0.2, 5.0};
+    const worlds::WorldGeometry g = worlds::build_world(s);
+    sim::DepthRenderer renderer(s, g, &chair);
+    const Transform3<frame::World, frame::Vehicle> T(rotation_from_rpy(0, 0, 5.0 * std::numbers::pi / 180.0),
+                                                     Eigen::Vector3d(-2.0, 0.2, 0.0));
+    images.resize(chair.sensors.size());
+    for (std::size_t k = 0; k < chair.sensors.size(); ++k) {
+      sim::SimulatedDepthSensor sensor(renderer, chair.sensors[k], sim::structured_light_preset("carmine-1.09"), 3);
+      sensor.capture(T, 0.0, 0, images[k]);
+      ptrs.push_back(&images[k]);
+    }
+  }
+};
+
+Frames& frames() {
+  static Frames f;
+  return f;
+}
+
+void BM_WarpFuseTwoVga(benchmark::State& state) {
+  WarpFuse fuse(frames().chair.sensors);
+  FusedDepth out;
+  for (auto _ : state) {
+    fuse.fuse(frames().ptrs, out);
+    benchmark::DoNotOptimize(out.x_m.data());
+  }
+}
+
+void BM_OccupancyHistogram(benchmark::State& state) {
+  WarpFuse fuse(frames().chair.sensors);
+  FusedDepth fused;
+  fuse.fuse(frames().ptrs, fused);
+  std::vector<ColumnBoundary> columns;
+  for (auto _ : state) {
+    occupancy_histogram(fused, HistogramParams{}, -fused.origin_vehicle_m.z(), columns);
+    benchmark::DoNotOptimize(find_gaps(columns, HistogramParams{}));
+  }
+}
+
+void BM_ValidateDoors(benchmark::State& state) {
+  WarpFuse fuse(frames().chair.sensors);
+  FusedDepth fused;
+  fuse.fuse(frames().ptrs, fused);
+  std::vector<ColumnBoundary> columns;
+  const double floor_z = -fused.origin_vehicle_m.z();
+  occupancy_histogram(fused, HistogramParams{}, floor_z, columns);
+  const auto gaps = find_gaps(columns, HistogramParams{});
+  for (auto _ : state) benchmark::DoNotOptimize(validate_doors(gaps, fused, DoorValidationParams{}, floor_z));
+  state.counters["gaps"] = static_cast<double>(gaps.size());
+}
+
+void BM_WholePipeline(benchmark::State& state) {
+  WarpFuse fuse(frames().chair.sensors);
+  FusedDepth fused;
+  std::vector<ColumnBoundary> columns;
+  const HistogramParams hp;
+  const DoorValidationParams vp;
+  int found = 0;
+  for (auto _ : state) {
+    fuse.fuse(frames().ptrs, fused);
+    const double floor_z = -fused.origin_vehicle_m.z();
+    occupancy_histogram(fused, hp, floor_z, columns);
+    found += nearest_door(validate_doors(find_gaps(columns, hp), fused, vp, floor_z)).has_value() ? 1 : 0;
+  }
+  state.counters["door_found"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+}
+
+BENCHMARK(BM_WarpFuseTwoVga)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OccupancyHistogram)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ValidateDoors)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WholePipeline)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
