@@ -1,4 +1,6 @@
-# stack/perception: the paper's §4 (in progress: warp & fuse, occupancy histogram, VALIDATE-DOORS, door tracker).
+find_package(OpenCV REQUIRED COMPONENTS core)
+# stack/perception: the paper's §4 (in progress: depth LUTs, warp & fuse, occupancy histogram, VALIDATE-DOORS, door tracker).
 copilot_library(copilot_perception
-  SOURCES warp_fuse.cpp occupancy_histogram.cpp door_validation.cpp door_tracker.cpp
-  DEPS copilot_core)
+  SOURCES warp_fuse.cpp occupancy_histogram.cpp door_validation.cpp door_tracker.cpp depth_lut.cpp
+  DEPS copilot_core
+  PRIVATE_DEPS opencv_core)
