@@ -16,6 +16,7 @@
 #include "sim/eval_detection.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
+#include "stack/io/depth_png.h"
 #include "sim/top_down_view.h"
 #include "stack/core/chair_model.h"
 #include "stack/core/yaml_params.h"
@@ -190,7 +191,7 @@ int cmd_render(const std::string& scenario_path, const std::string& sensor_name,
   if (ec) throw std::runtime_error(out_dir + ": cannot create the folder: " + ec.message());
   char stem[128];
   std::snprintf(stem, sizeof stem, "%s/%s_t%.3f", out_dir.c_str(), mount.link.c_str(), t_s);
-  sim::write_depth_png(d, std::string(stem) + ".png");
+  write_depth_png(d, std::string(stem) + ".png");
   sim::write_depth_preview(d, params.max_range_m, std::string(stem) + "_preview.png", sim::upright_quarter_turns(mount));
   std::printf("%s, sensor %s (%s preset), t = %.3f s:\n", scenario_path.c_str(), mount.link.c_str(),
               params.preset.c_str(), t_s);
@@ -235,7 +236,7 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
       sensor.capture_at(T_world_sensor, 0.0, k * 1000 + static_cast<std::uint64_t>(f), img);
       char name[96];
       std::snprintf(name, sizeof name, "wall_%.2fm_tilt%+.1f_%02d.png", d, tilt_deg, f);
-      sim::write_depth_png(img, out_dir + "/" + name);
+      write_depth_png(img, out_dir + "/" + name);
       index << "  - {file: " << name << ", distance_m: " << d << ", tilt_deg: " << tilt_deg << ", frame: " << f << "}\n";
       if (f == 0) {
         std::printf("wall at %.2f m, tilt %+.1f deg:", d, tilt_deg);

@@ -4,7 +4,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 namespace copilot::sim {
@@ -45,11 +44,6 @@ const SensorMount& find_sensor(const ChairModel& chair, const std::string& name)
   throw std::invalid_argument("--sensor '" + name + "': no such sensor on the chair (sensors: " + known + ")");
 }
 
-void write_depth_png(const DepthImage& image, const std::string& path) {
-  cv::Mat m(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.mm.data()));
-  if (!cv::imwrite(path, m)) throw std::runtime_error(path + ": cannot write the depth PNG");
-}
-
 int upright_quarter_turns(const SensorMount& mount) {
   // World up in the optical frame; image up is -v (optical -y).
   const Eigen::Vector3d up = mount.T_vehicle_sensor.rotation().transpose() * Eigen::Vector3d::UnitZ();
@@ -68,21 +62,6 @@ void write_depth_preview(const DepthImage& image, double max_depth_m, const std:
   static constexpr cv::RotateFlags kTurns[] = {cv::ROTATE_90_CLOCKWISE, cv::ROTATE_180, cv::ROTATE_90_COUNTERCLOCKWISE};
   if (quarter_turns % 4 != 0) cv::rotate(colour, colour, kTurns[(quarter_turns % 4) - 1]);
   if (!cv::imwrite(path, colour)) throw std::runtime_error(path + ": cannot write the preview");
-}
-
-DepthImage read_depth_png(const std::string& path) {
-  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw std::runtime_error(path + ": cannot read the depth PNG");
-  if (m.type() != CV_16UC1) throw std::runtime_error(path + ": not a 16-bit single-channel PNG (depth in mm)");
-  DepthImage d;
-  d.width = m.cols;
-  d.height = m.rows;
-  d.mm.resize(static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(m.rows));
-  for (int v = 0; v < m.rows; ++v) {
-    std::memcpy(&d.mm[static_cast<std::size_t>(v) * static_cast<std::size_t>(m.cols)], m.ptr<std::uint16_t>(v),
-                static_cast<std::size_t>(m.cols) * sizeof(std::uint16_t));
-  }
-  return d;
 }
 
 }  // namespace copilot::sim

@@ -46,9 +46,5 @@ int upright_quarter_turns(const SensorMount& mount);
 // A colourised preview of a depth frame (near red .. far blue, no return black) as an 8-bit BGR PNG,
 // turned by quarter_turns clockwise (so a portrait-mounted sensor's picture stands upright).
 void write_depth_preview(const DepthImage& image, double max_depth_m, const std::string& path, int quarter_turns = 0);
-// The frame as a 16-bit PNG in millimetres.
-void write_depth_png(const DepthImage& image, const std::string& path);
-// Reads a 16-bit PNG in millimetres; throws std::runtime_error naming the file.
-DepthImage read_depth_png(const std::string& path);
 
 }  // namespace copilot::sim

@@ -87,3 +87,22 @@ set_tests_properties(cli.sim_eval_detection PROPERTIES DEPENDS cli.sim_eval_dete
 add_test(NAME cli.sim_eval_detection_bad_detector COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector features)
 set_tests_properties(cli.sim_eval_detection_bad_detector PROPERTIES DEPENDS cli.sim_eval_detection_generate
   PASS_REGULAR_EXPRESSION "--detector 'features': only 'histogram' exists so far")
+
+# copilot-calibrate, on simulated wall captures
+set(CAL $<TARGET_FILE:copilot-calibrate>)
+add_test(NAME cli.calibrate_capture_train COMMAND ${SIM} wall-capture --sensor left --depths 0.5,1.0,1.5,2.0,2.5,3.0 --frames 3 --out ${OUT}/cal_train)
+add_test(NAME cli.calibrate_capture_test COMMAND ${SIM} wall-capture --sensor left --depths 1.25,2.25 --tilt-deg 10 --frames 3 --seed 2 --out ${OUT}/cal_test)
+add_test(NAME cli.calibrate_intrinsic COMMAND ${CAL} intrinsic --captures ${OUT}/cal_train --out ${OUT}/lut.yml.gz)
+set_tests_properties(cli.calibrate_intrinsic PROPERTIES DEPENDS cli.calibrate_capture_train
+  PASS_REGULAR_EXPRESSION "fitted 640x480 LUTs for left_depth_optical \\(serial 1206240137\\) from 18 captures")
+add_test(NAME cli.calibrate_report COMMAND ${CAL} report --captures ${OUT}/cal_test --lut ${OUT}/lut.yml.gz --out ${OUT}/fig2.png)
+set_tests_properties(cli.calibrate_report PROPERTIES DEPENDS "cli.calibrate_intrinsic;cli.calibrate_capture_test"
+  PASS_REGULAR_EXPRESSION "2\\.25 +[0-9.]+ +[0-9.]+ .*report: ")
+file(MAKE_DIRECTORY ${OUT}/cal_bad)
+file(WRITE ${OUT}/cal_bad/captures.yaml "sensor: left_depth_optical\nwidth_px: 640\nheight_px: 480\ncaptures:\n  - {file: missing.png, distance_m: 1.0}\n")
+add_test(NAME cli.calibrate_missing_capture COMMAND ${CAL} intrinsic --captures ${OUT}/cal_bad --out ${OUT}/bad_lut.yml)
+set_tests_properties(cli.calibrate_missing_capture PROPERTIES PASS_REGULAR_EXPRESSION "cal_bad/missing\\.png: cannot read the depth PNG")
+file(MAKE_DIRECTORY ${OUT}/cal_badkey)
+file(WRITE ${OUT}/cal_badkey/captures.yaml "sensor: left_depth_optical\nwidth_px: 640\nheight_px: 480\ncaptures:\n  - {file: a.png, distance: 1.0}\n")
+add_test(NAME cli.calibrate_bad_index COMMAND ${CAL} intrinsic --captures ${OUT}/cal_badkey --out ${OUT}/bad_lut.yml)
+set_tests_properties(cli.calibrate_bad_index PROPERTIES PASS_REGULAR_EXPRESSION "captures\\.yaml:5: captures\\[0\\]\\.distance_m: missing required key")
