@@ -88,9 +88,8 @@ int main(int argc, char** argv) {
                        Eigen::Isometry3d(Eigen::Translation3d(z_mid + 0.05, 0, 3.0)), worlds::Material::kMatte, false});
     sim::DepthRenderer renderer(s, g, nullptr);
     sim::SimulatedDepthSensor sensor(renderer, mount, params, 11);
-    Eigen::Matrix3d R;
-    R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    const Transform3<frame::World, frame::Sensor> T(rotation_from_rpy(0, 0, 20.0 * std::numbers::pi / 180.0) * R,
+    const Transform3<frame::World, frame::Sensor> T(
+        rotation_from_rpy(0, 0, 20.0 * std::numbers::pi / 180.0) * rotation_body_optical(),
                                                     Eigen::Vector3d(0, 0, 1.5));
     std::vector<double> s15, s31;
     std::size_t inside = 0, empty = 0;

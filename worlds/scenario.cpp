@@ -41,11 +41,6 @@ const std::pair<const char*, ClutterKind> kClutter[] = {{"box", ClutterKind::kBo
 const std::pair<const char*, UserProfile> kProfiles[] = {
     {"joystick", UserProfile::kJoystick}, {"head_array", UserProfile::kHeadArray}, {"override", UserProfile::kOverride}};
 
-template <class E, std::size_t N>
-bool read_choice(ParamReader& r, std::string_view key, E& out, const std::pair<const char*, E> (&table)[N]) {
-  return r.choice(key, out, table);
-}
-
 void check_nonneg(ParamReader& r, std::string_view key, double v) { r.ensure(v >= 0.0, key, "must be >= 0"); }
 void check_pos(ParamReader& r, std::string_view key, double v) { r.ensure(v > 0.0, key, "must be positive"); }
 void check_prob(ParamReader& r, std::string_view key, double v) {
@@ -65,7 +60,7 @@ void load(ParamReader& r, Wall& w) {
   r.field("thickness_m", w.thickness_m);
   r.field("length_m", w.length_m);
   r.field("height_m", w.height_m);
-  read_choice(r, "material", w.material, kMaterials);
+  r.choice("material", w.material, kMaterials);
   check_pos(r, "thickness_m", w.thickness_m);
   check_pos(r, "length_m", w.length_m);
   check_pos(r, "height_m", w.height_m);
@@ -78,7 +73,7 @@ void load(ParamReader& r, Doorway& d) {
   r.field("frame_protrusion_m", d.frame_protrusion_m);
   r.field("stop_depth_m", d.stop_depth_m);
   r.field("stop_thickness_m", d.stop_thickness_m);
-  read_choice(r, "material", d.material, kMaterials);
+  r.choice("material", d.material, kMaterials);
   r.ensure(d.width_m > 0.2 && d.width_m < 4.0, "width_m", "must be in (0.2, 4) m");
   r.ensure(d.header_height_m > 1.0, "header_height_m", "must exceed 1 m");
   check_nonneg(r, "frame_width_m", d.frame_width_m);
@@ -88,16 +83,16 @@ void load(ParamReader& r, Doorway& d) {
 }
 
 void load(ParamReader& r, Door& d) {
-  read_choice(r, "type", d.type, kDoorTypes);
-  read_choice(r, "hinge", d.hinge, kHinges);
-  read_choice(r, "swing", d.swing, kSwings);
+  r.choice("type", d.type, kDoorTypes);
+  r.choice("hinge", d.hinge, kHinges);
+  r.choice("swing", d.swing, kSwings);
   r.field("open_angle_deg", d.open_angle_deg);
   r.field("open_fraction", d.open_fraction);
   r.field("leaf_thickness_m", d.leaf_thickness_m);
   r.field("glass_leaf", d.glass_leaf);
   r.field("sidelight_width_m", d.sidelight_width_m);
   r.field("glass_sidelight", d.glass_sidelight);
-  read_choice(r, "material", d.material, kMaterials);
+  r.choice("material", d.material, kMaterials);
   r.ensure(d.open_angle_deg >= 0.0 && d.open_angle_deg <= 180.0, "open_angle_deg", "must be in [0, 180]");
   check_prob(r, "open_fraction", d.open_fraction);
   check_pos(r, "leaf_thickness_m", d.leaf_thickness_m);
@@ -105,22 +100,22 @@ void load(ParamReader& r, Door& d) {
 }
 
 void load(ParamReader& r, BeyondSpace& b) {
-  read_choice(r, "type", b.type, kBeyonds);
+  r.choice("type", b.type, kBeyonds);
   r.field("depth_m", b.depth_m);
   r.field("width_m", b.width_m);
   r.field("obstruction_xy_m", b.obstruction_xy_m);
   r.field("obstruction_size_m", b.obstruction_size_m);
-  read_choice(r, "material", b.material, kMaterials);
+  r.choice("material", b.material, kMaterials);
   check_pos(r, "depth_m", b.depth_m);
   check_pos(r, "width_m", b.width_m);
   r.ensure((b.obstruction_size_m.array() > 0.0).all(), "obstruction_size_m", "must be positive");
 }
 
 void load(ParamReader& r, Clutter& c) {
-  read_choice(r, "type", c.kind, kClutter);
+  r.choice("type", c.kind, kClutter);
   r.field("pose", c.pose, Presence::kRequired);
   r.field("size_m", c.size_m);
-  read_choice(r, "material", c.material, kMaterials);
+  r.choice("material", c.material, kMaterials);
   r.ensure((c.size_m.array() >= 0.0).all(), "size_m", "must be >= 0 (0 takes the preset's size)");
   r.ensure(c.kind != ClutterKind::kBox || (c.size_m.array() > 0.0).all(), "size_m", "a box needs a positive size");
 }
@@ -146,7 +141,7 @@ void load(ParamReader& r, ChairStart& c) {
 }
 
 void load(ParamReader& r, UserParams& u) {
-  read_choice(r, "profile", u.profile, kProfiles);
+  r.choice("profile", u.profile, kProfiles);
   r.field("reaction_time_s", u.reaction_time_s);
   r.field("heading_noise_deg", u.heading_noise_deg);
   r.field("hesitation_probability", u.hesitation_probability);
@@ -182,7 +177,7 @@ void load(ParamReader& r, FaultParams& f) {
 void load(ParamReader& r, Scenario& s) {
   r.field("name", s.name);
   r.field("seed", s.seed, Presence::kRequired);
-  read_choice(r, "layout", s.layout, kLayouts);
+  r.choice("layout", s.layout, kLayouts);
   r.field("time_limit_s", s.time_limit_s);
   r.section("wall", s.wall);
   r.section("doorway", s.doorway, s.layout == Layout::kDoorway ? Presence::kRequired : Presence::kOptional);

@@ -216,10 +216,8 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
         << mount.intrinsics.width_px << "\nheight_px: " << mount.intrinsics.height_px << "\npreset: " << params.preset
         << "\ncaptures:\n";
   // The sensor at the origin, 1.5 m up, optical axis along world +x turned by the tilt about the vertical.
-  Eigen::Matrix3d R_world_optical;
-  R_world_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   const Transform3<frame::World, frame::Sensor> T_world_sensor(
-      rotation_from_rpy(0.0, 0.0, tilt_deg * std::numbers::pi / 180.0) * R_world_optical, Eigen::Vector3d(0, 0, 1.5));
+      rotation_from_rpy(0.0, 0.0, tilt_deg * std::numbers::pi / 180.0) * rotation_body_optical(), Eigen::Vector3d(0, 0, 1.5));
   for (std::size_t k = 0; k < depths.size(); ++k) {
     const double d = depths[k];
     worlds::Scenario s;

@@ -111,7 +111,7 @@ void load(ParamReader& r, StructuredLightParams& p) {
   if (r.field("preset", preset)) {
     try {
       p = structured_light_preset(preset);
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::invalid_argument&) {
       r.ensure(false, "preset", "expected ideal, quadratic or carmine-1.09");
     }
   }

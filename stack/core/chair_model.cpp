@@ -152,11 +152,6 @@ void project_shape(const CollisionShape& c, const Iso& T_vehicle_link, std::vect
   }
 }
 
-struct ChairConfig {
-  int encoder_ticks_per_rev{4096};
-  std::vector<std::pair<std::string, DepthIntrinsics>> sensors;
-};
-
 struct DriveConfig {
   int encoder_ticks_per_rev{4096};
 };
@@ -179,13 +174,14 @@ void load(ParamReader& r, SensorsConfig& s) {
   r.ensure(!s.sensors.empty(), "sensors", "must list at least one sensor");
 }
 
-void load(ParamReader& r, ChairConfig& c) {
+struct ChairConfig {
   DriveConfig drive;
-  r.section("drive", drive, Presence::kRequired);
-  c.encoder_ticks_per_rev = drive.encoder_ticks_per_rev;
   SensorsConfig sensors;
-  r.section("sensors", sensors, Presence::kRequired);
-  c.sensors = std::move(sensors.sensors);
+};
+
+void load(ParamReader& r, ChairConfig& c) {
+  r.section("drive", c.drive, Presence::kRequired);
+  r.section("sensors", c.sensors, Presence::kRequired);
 }
 
 std::string read_file(const std::string& path, const char* what) {
@@ -228,7 +224,7 @@ ChairModel parse_chair_model(const std::string& urdf_xml, const std::string& urd
   ChairModel m;
   m.name = urdf_model->getName();
   m.urdf_path = urdf_name;
-  m.encoder_ticks_per_rev = config.encoder_ticks_per_rev;
+  m.encoder_ticks_per_rev = config.drive.encoder_ticks_per_rev;
 
   const auto root = urdf_model->getRoot();
   if (!root || root->name != chair_names::kRootLink) {
@@ -343,7 +339,7 @@ ChairModel parse_chair_model(const std::string& urdf_xml, const std::string& urd
   if (m.occupant_mass_kg <= 0.0) L.fail("link '" + std::string(chair_names::kOccupantLink) + "' needs a mass");
 
   // Sensors: every link named in the YAML must exist in the URDF.
-  for (const auto& [link_name, intrinsics] : config.sensors) {
+  for (const auto& [link_name, intrinsics] : config.sensors.sensors) {
     auto l = urdf_model->getLink(link_name);
     if (!l) {
       throw ChairModelError(config_name + ": sensor '" + link_name + "' names a link that " + urdf_name +

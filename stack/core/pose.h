@@ -99,6 +99,14 @@ Eigen::Matrix3d rotation_from_rpy(double roll_rad, double pitch_rad, double yaw_
 // The inverse of rotation_from_rpy, returning (roll, pitch, yaw).
 Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& r);
 
+// The rotation of an optical frame (z forward, x right, y down) looking along a
+// body frame's +x (x forward, y left, z up): optical z -> x, x -> -y, y -> -z.
+inline Eigen::Matrix3d rotation_body_optical() {
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return R;
+}
+
 // The poses the stack uses most, named for what they map.
 using Pose2Odom = Transform2<frame::Odom, frame::Vehicle>;             // T_odom_vehicle
 using SensorMountTransform = Transform3<frame::Vehicle, frame::Sensor>;  // T_vehicle_sensor

@@ -38,9 +38,8 @@ worlds::WorldGeometry wall_world(double distance_m, worlds::Material m = worlds:
 
 // The sensor 1.5 m up at the origin, looking along +x (turned by yaw about the vertical), landscape.
 Transform3<frame::World, frame::Sensor> facing_x(double yaw_deg = 0.0) {
-  Eigen::Matrix3d R;
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  return Transform3<frame::World, frame::Sensor>(rotation_from_rpy(0, 0, yaw_deg * std::numbers::pi / 180.0) * R,
+  return Transform3<frame::World, frame::Sensor>(rotation_from_rpy(0, 0, yaw_deg * std::numbers::pi / 180.0) *
+                                                     rotation_body_optical(),
                                                  Eigen::Vector3d(0, 0, 1.5));
 }
 

@@ -114,7 +114,6 @@ TEST(Generator, HardHasItsHazardsAndStaysPassable) {
 }
 
 TEST(Generator, NothingStartsInsideTheChair) {
-  const ChairStart none;
   for (const Profile p : {Profile::kPaper, Profile::kHard, Profile::kNegatives}) {
     for (int i = 0; i < 200; ++i) {
       const Scenario s = generate_scenario(p, 13, i);
@@ -132,7 +131,6 @@ TEST(Generator, NothingStartsInsideTheChair) {
       }
     }
   }
-  (void)none;
 }
 
 TEST(Generator, ProfileNames) {

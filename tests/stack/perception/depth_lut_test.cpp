@@ -23,9 +23,7 @@ const SensorMount& left_mount() {
 
 // The optical frame at 1.5 m height looking along world +x, turned by tilt about the vertical.
 Eigen::Matrix3d R_world_optical(double tilt_deg) {
-  Eigen::Matrix3d R;
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  return rotation_from_rpy(0, 0, tilt_deg * std::numbers::pi / 180.0) * R;
+  return rotation_from_rpy(0, 0, tilt_deg * std::numbers::pi / 180.0) * rotation_body_optical();
 }
 
 // Frames of a matte wall at distance d (its plane x = d in the world) and the plane in the optical frame.
