@@ -1,0 +1,208 @@
+#include "stack/mapping/costmap.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "stack/core/yaml_params.h"
+
+namespace copilot {
+
+void load(ParamReader& r, CostmapParams& p) {
+  r.field("size_m", p.size_m);
+  r.field("resolution_m", p.resolution_m);
+  r.field("max_range_m", p.max_range_m);
+  r.field("recenter_m", p.recenter_m);
+  r.field("margin_m", p.margin_m);
+  r.field("decay_m", p.decay_m);
+  r.field("hit_weight", p.hit_weight);
+  r.field("miss_weight", p.miss_weight);
+  r.field("max_log_odds", p.max_log_odds);
+  r.field("min_log_odds", p.min_log_odds);
+  r.ensure(p.resolution_m > 0.0 && p.size_m >= 10 * p.resolution_m, "size_m", "must hold at least 10 cells of resolution_m > 0");
+  r.ensure(p.size_m / p.resolution_m <= 4000, "size_m", "at most 4000 cells per side");
+  r.ensure(p.max_range_m > 0.0 && p.decay_m > 0.0 && p.margin_m >= 0.0, "max_range_m",
+           "max_range_m and decay_m must be positive, margin_m not negative");
+  r.ensure(p.hit_weight > 0 && p.miss_weight >= 0, "hit_weight", "hit_weight > 0, miss_weight >= 0");
+  r.ensure(p.min_log_odds < 0 && p.max_log_odds > 0 && p.max_log_odds <= 100 && p.min_log_odds >= -100,
+           "max_log_odds", "need -100 <= min_log_odds < 0 < max_log_odds <= 100");
+}
+
+RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& footprint) : params_(params) {
+  n_ = static_cast<int>(std::lround(params_.size_m / params_.resolution_m));
+  assert(n_ >= 10 && !footprint.empty());
+  const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+  log_odds_.assign(cells, 0);
+  seen_.assign(cells, 0);
+  distance_m_.assign(cells, static_cast<float>(params_.size_m));
+  origin_m_ = Eigen::Vector2d::Constant(-0.5 * n_ * params_.resolution_m);
+  // The outline, sampled every 3/4 cell (a point obstacle between two samples is then
+  // at most 0.9 cm nearer the outline than the nearer sample says at the 3 cm margin).
+  const auto& v = footprint.vertices();
+  const double step = 0.75 * params_.resolution_m;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector2d a = v[i], b = v[(i + 1) % v.size()];
+    const int k = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+    for (int j = 0; j < k; ++j) outline_.push_back(a + (b - a) * (static_cast<double>(j) / k));
+  }
+}
+
+bool RollingCostmap::cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const {
+  const Eigen::Vector2d c = (p - origin_m_) / params_.resolution_m;
+  if (!(c.x() >= 0.0 && c.y() >= 0.0 && c.x() < n_ && c.y() < n_)) return false;
+  ix = static_cast<int>(c.x());
+  iy = static_cast<int>(c.y());
+  return true;
+}
+
+CellState RollingCostmap::cell_state(int ix, int iy) const {
+  if (ix < 0 || iy < 0 || ix >= n_ || iy >= n_) return CellState::kUnknown;
+  const int i = index(ix, iy);
+  if (!seen_[static_cast<std::size_t>(i)]) return CellState::kUnknown;
+  return log_odds_[static_cast<std::size_t>(i)] > 0 ? CellState::kOccupied : CellState::kFree;
+}
+
+CellState RollingCostmap::state_at(const Eigen::Vector2d& p) const {
+  int ix = 0, iy = 0;
+  return cell_of(p, ix, iy) ? cell_state(ix, iy) : CellState::kUnknown;
+}
+
+void RollingCostmap::clear() {
+  std::fill(log_odds_.begin(), log_odds_.end(), std::int8_t{0});
+  std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
+  refresh();
+}
+
+void RollingCostmap::recenter(const Eigen::Vector2d& p) {
+  const Eigen::Vector2d off = p - centre_m();
+  if (std::abs(off.x()) < params_.recenter_m && std::abs(off.y()) < params_.recenter_m) return;
+  const int sx = static_cast<int>(std::lround(off.x() / params_.resolution_m));
+  const int sy = static_cast<int>(std::lround(off.y() / params_.resolution_m));
+  std::vector<std::int8_t> lo(log_odds_.size(), 0);
+  std::vector<std::uint8_t> seen(seen_.size(), 0);
+  for (int iy = 0; iy < n_; ++iy) {
+    const int oy = iy + sy;
+    if (oy < 0 || oy >= n_) continue;
+    for (int ix = 0; ix < n_; ++ix) {
+      const int ox = ix + sx;
+      if (ox < 0 || ox >= n_) continue;
+      lo[static_cast<std::size_t>(index(ix, iy))] = log_odds_[static_cast<std::size_t>(index(ox, oy))];
+      seen[static_cast<std::size_t>(index(ix, iy))] = seen_[static_cast<std::size_t>(index(ox, oy))];
+    }
+  }
+  log_odds_.swap(lo);
+  seen_.swap(seen);
+  origin_m_ += Eigen::Vector2d(sx, sy) * params_.resolution_m;
+}
+
+void RollingCostmap::set_occupied(const Eigen::Vector2d& p, bool occupied) {
+  int ix = 0, iy = 0;
+  if (!cell_of(p, ix, iy)) return;
+  const auto i = static_cast<std::size_t>(index(ix, iy));
+  seen_[i] = 1;
+  log_odds_[i] = static_cast<std::int8_t>(occupied ? params_.max_log_odds : params_.min_log_odds);
+}
+
+// Bresenham from (x0, y0) to (x1, y1): misses on the way, a hit (or a miss) at the end.
+void RollingCostmap::trace(int x0, int y0, int x1, int y1, bool hit) {
+  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
+  const int stx = x0 < x1 ? 1 : -1, sty = y0 < y1 ? 1 : -1;
+  int err = dx + dy;
+  int x = x0, y = y0;
+  for (;;) {
+    const bool last = x == x1 && y == y1;
+    if (x >= 0 && y >= 0 && x < n_ && y < n_) {
+      const auto i = static_cast<std::size_t>(index(x, y));
+      seen_[i] = 1;
+      const int w = last && hit ? params_.hit_weight : -params_.miss_weight;
+      log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + w, params_.min_log_odds, params_.max_log_odds));
+    }
+    if (last) break;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      x += stx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y += sty;
+    }
+  }
+}
+
+void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T) {
+  recenter(T.translation_m);
+  const Eigen::Vector2d o = T * scan.origin_m;
+  const Eigen::Vector2d oc = (o - origin_m_) / params_.resolution_m;
+  const int x0 = static_cast<int>(std::floor(oc.x())), y0 = static_cast<int>(std::floor(oc.y()));
+  for (const ScanRay& ray : scan.rays) {
+    Eigen::Vector2d end = T * ray.end_m;
+    bool hit = ray.hit;
+    const double len = (end - o).norm();
+    if (len > params_.max_range_m) {
+      end = o + (end - o) * (params_.max_range_m / len);
+      hit = false;
+    }
+    const Eigen::Vector2d ec = (end - origin_m_) / params_.resolution_m;
+    trace(x0, y0, static_cast<int>(std::floor(ec.x())), static_cast<int>(std::floor(ec.y())), hit);
+  }
+  refresh();
+}
+
+void RollingCostmap::refresh() {
+  cv::Mat free_mask(n_, n_, CV_8U);
+  for (int iy = 0; iy < n_; ++iy) {
+    auto* row = free_mask.ptr<std::uint8_t>(iy);
+    for (int ix = 0; ix < n_; ++ix) row[ix] = cell_state(ix, iy) == CellState::kOccupied ? 0 : 255;
+  }
+  cv::Mat dist;
+  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const auto res = static_cast<float>(params_.resolution_m);
+  const bool any = cv::countNonZero(free_mask) < n_ * n_;
+  for (int iy = 0; iy < n_; ++iy) {
+    const float* row = dist.ptr<float>(iy);
+    for (int ix = 0; ix < n_; ++ix) {
+      distance_m_[static_cast<std::size_t>(index(ix, iy))] = any ? row[ix] * res : static_cast<float>(params_.size_m);
+    }
+  }
+}
+
+double RollingCostmap::distance_m(const Eigen::Vector2d& p) const {
+  int ix = 0, iy = 0;
+  if (!cell_of(p, ix, iy)) return 0.0;
+  return distance_m_[static_cast<std::size_t>(index(ix, iy))];
+}
+
+double RollingCostmap::cost_at(const Eigen::Vector2d& p) const {
+  const double d = distance_m(p) - 0.5 * params_.resolution_m;  // from the cell's edge, not its centre
+  if (d <= params_.margin_m) return 1.0;
+  return std::exp(-(d - params_.margin_m) / params_.decay_m);
+}
+
+double RollingCostmap::footprint_clearance_m(const Transform2<frame::Odom, frame::Vehicle>& pose) const {
+  // The hot loop of the local planner: one multiply-add per coordinate and a table read per sample.
+  const double inv = 1.0 / params_.resolution_m;
+  const double c = std::cos(pose.yaw_rad) * inv, s = std::sin(pose.yaw_rad) * inv;
+  const double tx = (pose.translation_m.x() - origin_m_.x()) * inv, ty = (pose.translation_m.y() - origin_m_.y()) * inv;
+  float best = static_cast<float>(params_.size_m);
+  for (const auto& q : outline_) {
+    const double gx = c * q.x() - s * q.y() + tx, gy = s * q.x() + c * q.y() + ty;
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < n_ && gy < n_)) return 0.0;  // off the grid: treat as touching
+    best = std::min(best, distance_m_[static_cast<std::size_t>(static_cast<int>(gy) * n_ + static_cast<int>(gx))]);
+  }
+  return std::max(static_cast<double>(best) - 0.5 * params_.resolution_m, 0.0);
+}
+
+bool RollingCostmap::footprint_collides(const Transform2<frame::Odom, frame::Vehicle>& pose) const {
+  return footprint_clearance_m(pose) <= params_.margin_m;
+}
+
+double RollingCostmap::footprint_cost(const Transform2<frame::Odom, frame::Vehicle>& pose) const {
+  const double d = footprint_clearance_m(pose);
+  if (d <= params_.margin_m) return 1.0;
+  return std::exp(-(d - params_.margin_m) / params_.decay_m);
+}
+
+}  // namespace copilot

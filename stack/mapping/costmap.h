@@ -1,0 +1,101 @@
+#pragma once
+// The rolling 2D costmap (CoPilot §5.1): a square grid in the odometry frame,
+// kept centred on the chair, whose cells are unknown, free or occupied. Cells
+// are marked where obstacle-band returns end a ray and cleared along the ray
+// before them (log-odds, so one noisy ray neither makes nor erases an
+// obstacle). Costs come from the distance to the nearest occupied cell: lethal
+// where the chair's footprint - the URDF polygon, never a circle - would touch
+// an obstacle, decaying exponentially with distance elsewhere.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stack/core/polygon.h"
+#include "stack/core/pose.h"
+
+namespace copilot {
+
+class ParamReader;
+
+struct CostmapParams {
+  double size_m{8.0};             // side of the square grid
+  double resolution_m{0.05};      // cell side
+  double max_range_m{4.0};        // rays are clipped to this (marking and clearing)
+  double recenter_m{0.5};         // the grid rolls once the chair is this far from its centre
+  double margin_m{0.03};          // the footprint is lethal this close to an occupied cell
+  double decay_m{0.25};           // cost = exp(-(d - margin) / decay) beyond the margin
+  int hit_weight{2};              // log-odds added by a ray ending in a cell
+  int miss_weight{1};             // ... removed by a ray passing through it
+  int max_log_odds{6};            // clamp (so a moved obstacle clears in a few frames)
+  int min_log_odds{-4};
+};
+void load(ParamReader& r, CostmapParams& p);
+
+enum class CellState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+// One ray of an obstacle scan, in the vehicle frame: from the sensor origin to
+// end_m; hit = an obstacle ends it (else the space up to end_m was seen free).
+struct ScanRay {
+  Eigen::Vector2d end_m{Eigen::Vector2d::Zero()};
+  bool hit{false};
+};
+struct ObstacleScan {
+  Eigen::Vector2d origin_m{Eigen::Vector2d::Zero()};  // vehicle frame
+  std::vector<ScanRay> rays;
+};
+
+class RollingCostmap {
+ public:
+  RollingCostmap(const CostmapParams& params, const Polygon2& footprint_vehicle);
+
+  // Rolls the grid (whole cells) so that it stays centred near p_odom; cells
+  // that enter are unknown.
+  void recenter(const Eigen::Vector2d& p_odom);
+  // Marks and clears one scan taken at pose T_odom_vehicle, then refreshes the
+  // distance field. Recenters first.
+  void update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T_odom_vehicle);
+  // Sets one cell directly (tests, synthetic maps); call refresh() afterwards.
+  void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
+  void clear();
+  void refresh();  // recomputes the distance field from the cell states
+
+  CellState state_at(const Eigen::Vector2d& p_odom) const;
+  // Distance from p to the nearest occupied cell's centre (size_m if none; 0 off the grid's edge).
+  double distance_m(const Eigen::Vector2d& p_odom) const;
+  // Point cost in [0, 1]: 1 within the margin of an obstacle, exp decay beyond.
+  double cost_at(const Eigen::Vector2d& p_odom) const;
+
+  // The footprint placed at pose: true if its outline comes within margin_m of
+  // an occupied cell (lethal). The outline is sampled every half cell; an
+  // obstacle wholly inside the footprint is not seen (a trajectory started
+  // clear cannot get one there without crossing the outline).
+  bool footprint_collides(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
+  // The highest point cost on the footprint's outline at pose (1 = lethal).
+  double footprint_cost(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
+  // Smallest distance from the outline to an occupied cell (clearance), m.
+  double footprint_clearance_m(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
+
+  const CostmapParams& params() const { return params_; }
+  int cells() const { return n_; }
+  Eigen::Vector2d origin_m() const { return origin_m_; }  // odom coordinates of cell (0, 0)'s corner
+  Eigen::Vector2d centre_m() const { return origin_m_ + Eigen::Vector2d::Constant(0.5 * n_ * params_.resolution_m); }
+  CellState cell_state(int ix, int iy) const;
+  const std::vector<Eigen::Vector2d>& outline_samples() const { return outline_; }  // vehicle frame
+
+ private:
+  int index(int ix, int iy) const { return iy * n_ + ix; }
+  bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
+  void trace(int x0, int y0, int x1, int y1, bool hit);
+
+  CostmapParams params_;
+  int n_{0};
+  Eigen::Vector2d origin_m_{Eigen::Vector2d::Zero()};
+  std::vector<std::int8_t> log_odds_;
+  std::vector<std::uint8_t> seen_;
+  std::vector<float> distance_m_;
+  std::vector<Eigen::Vector2d> outline_;
+};
+
+}  // namespace copilot

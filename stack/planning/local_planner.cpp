@@ -1,0 +1,124 @@
+#include "stack/planning/local_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "stack/core/yaml_params.h"
+
+namespace copilot {
+
+void load(ParamReader& r, LocalPlannerParams& p) {
+  r.field("v_min_mps", p.v_min_mps);
+  r.field("v_max_mps", p.v_max_mps);
+  r.field("w_max_rps", p.w_max_rps);
+  r.field("acc_mps2", p.acc_mps2);
+  r.field("acc_rps2", p.acc_rps2);
+  r.field("period_s", p.period_s);
+  r.field("v_samples", p.v_samples);
+  r.field("w_samples", p.w_samples);
+  r.field("horizon_s", p.horizon_s);
+  r.field("step_s", p.step_s);
+  r.field("check_spacing_m", p.check_spacing_m);
+  r.field("check_angle_rad", p.check_angle_rad);
+  r.field("w_obst", p.w_obst);
+  r.field("w_goal", p.w_goal);
+  r.field("w_path", p.w_path);
+  r.field("w_heading", p.w_heading);
+  r.field("lookahead_m", p.lookahead_m);
+  r.field("lookahead_per_offset", p.lookahead_per_offset);
+  r.field("c_max", p.c_max);
+  r.ensure(p.v_min_mps >= 0.0 && p.v_max_mps >= p.v_min_mps, "v_max_mps", "need 0 <= v_min_mps <= v_max_mps");
+  r.ensure(p.w_max_rps >= 0.0, "w_max_rps", "must not be negative");
+  r.ensure(p.acc_mps2 > 0.0 && p.acc_rps2 > 0.0 && p.period_s > 0.0, "acc_mps2", "acc_mps2, acc_rps2 and period_s must be positive");
+  r.ensure(p.v_samples >= 1 && p.w_samples >= 1 && p.v_samples * p.w_samples <= 100000, "v_samples",
+           "v_samples and w_samples must be >= 1 (at most 100000 trajectories)");
+  r.ensure(p.horizon_s > 0.0 && p.step_s > 0.0 && p.step_s <= p.horizon_s, "step_s", "need 0 < step_s <= horizon_s");
+  r.ensure(p.lookahead_m > 0.0, "lookahead_m", "must be positive");
+  r.ensure(p.check_spacing_m > 0.0 && p.check_angle_rad > 0.0, "check_spacing_m", "check_spacing_m and check_angle_rad must be positive");
+}
+
+namespace {
+
+// Samples n values evenly over [lo, hi] (one value: the middle).
+double sample(double lo, double hi, int i, int n) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); }
+
+}  // namespace
+
+PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& path,
+                              const Transform2<frame::Odom, frame::Vehicle>& pose, const VelocityCommand& current) const {
+  const LocalPlannerParams& p = params_;
+  // The dynamic window: what one period's acceleration reaches, inside the sample limits.
+  const double v_lo = std::clamp(current.v_mps - p.acc_mps2 * p.period_s, p.v_min_mps, p.v_max_mps);
+  const double v_hi = std::clamp(current.v_mps + p.acc_mps2 * p.period_s, p.v_min_mps, p.v_max_mps);
+  const double w_lo = std::clamp(current.w_rps - p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
+  const double w_hi = std::clamp(current.w_rps + p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
+  const int max_steps = std::max(1, static_cast<int>(std::lround(p.horizon_s / p.step_s)));
+  // Fewer footprint checks on short, straight trajectories: every check_spacing_m or check_angle_rad.
+  const auto steps_for = [&](double v, double w) {
+    const double n = std::max(std::abs(v) * p.horizon_s / p.check_spacing_m, std::abs(w) * p.horizon_s / p.check_angle_rad);
+    return std::clamp(static_cast<int>(std::ceil(n)), 1, max_steps);
+  };
+
+  PlanResult best;
+  best.cost = std::numeric_limits<double>::infinity();
+  VelocityCommand best_cmd;
+  for (int iv = 0; iv < p.v_samples; ++iv) {
+    const double v = sample(v_lo, v_hi, iv, p.v_samples);
+    for (int iw = 0; iw < p.w_samples; ++iw) {
+      const double w = sample(w_lo, w_hi, iw, p.w_samples);
+      ++best.evaluated;
+      Transform2<frame::Odom, frame::Vehicle> q = pose;
+      double c_obst = 0.0;
+      bool discarded = false;
+      const int steps = steps_for(v, w);
+      const double dt = p.horizon_s / steps;
+      for (int k = 0; k < steps; ++k) {
+        // Exact constant-(v, w) arc over one step.
+        const double mid = q.yaw_rad + 0.5 * w * dt;
+        q.translation_m += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+        q.yaw_rad = wrap_angle(q.yaw_rad + w * dt);
+        c_obst = std::max(c_obst, costmap.footprint_cost(q));
+        if (c_obst > p.c_max) {
+          discarded = true;
+          break;
+        }
+      }
+      if (discarded) {
+        ++best.discarded;
+        continue;
+      }
+      const Eigen::Vector2d e = q.translation_m;
+      const double remaining = path.remaining_m(e);
+      const double lateral = path.lateral_m(e);
+      // The carrot runs ahead on the centreline, farther when the chair is far off it, so
+      // that it joins the centreline at a shallow angle well before the door.
+      const double ahead = std::max(p.lookahead_m, p.lookahead_per_offset * std::abs(lateral));
+      const Eigen::Vector2d carrot = path.centre_m + (path.past_sill_m(e) + ahead) * path.normal;
+      const Eigen::Vector2d to_carrot = carrot - e;
+      const double heading_err = std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - q.yaw_rad));
+      const double c = p.w_obst * c_obst + p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral) +
+                       p.w_heading * heading_err;
+      if (c < best.cost) {
+        best.cost = c;
+        best.obstacle_cost = c_obst;
+        best_cmd = {v, w};
+        best.valid = true;
+      }
+    }
+  }
+  if (!best.valid) return best;
+  best.command = best_cmd;
+  Transform2<frame::Odom, frame::Vehicle> q = pose;
+  best.trajectory.reserve(static_cast<std::size_t>(max_steps) + 1);
+  best.trajectory.push_back(q);
+  for (int k = 0; k < max_steps; ++k) {
+    const double mid = q.yaw_rad + 0.5 * best_cmd.w_rps * p.step_s;
+    q.translation_m += best_cmd.v_mps * p.step_s * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+    q.yaw_rad = wrap_angle(q.yaw_rad + best_cmd.w_rps * p.step_s);
+    best.trajectory.push_back(q);
+  }
+  return best;
+}
+
+}  // namespace copilot

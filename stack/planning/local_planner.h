@@ -1,0 +1,69 @@
+#pragma once
+// The local planner (CoPilot §5.2): (v, w) pairs sampled inside the dynamic
+// window that the acceleration limits allow over one planning period, each
+// forward-simulated with the chair's polygon footprint over a horizon and
+// scored C = C_obst + C_goal + C_path (eq. 6); trajectories whose obstacle cost
+// passes C_max (a footprint touching an obstacle) are discarded; the cheapest
+// one is issued. None left: stop.
+
+#include <vector>
+
+#include "stack/core/pose.h"
+#include "stack/mapping/costmap.h"
+#include "stack/planning/door_path.h"
+
+namespace copilot {
+
+class ParamReader;
+
+struct LocalPlannerParams {
+  double v_min_mps{0.1};        // forward speed range of the samples
+  double v_max_mps{0.4};
+  double w_max_rps{0.3};        // turn rate range: -w_max .. w_max
+  double acc_mps2{0.5};         // linear acceleration limit (comfort)
+  double acc_rps2{1.0};         // angular acceleration limit
+  double period_s{0.1};         // planning period: the dynamic window spans what it allows
+  int v_samples{20};            // samples per axis (v x w trajectories per cycle)
+  int w_samples{21};
+  double horizon_s{2.0};        // forward simulation
+  double step_s{0.1};           // footprint checked at least every step ...
+  double check_spacing_m{0.05}; // ... and every this much travel
+  double check_angle_rad{0.08}; // ... and every this much turn (the footprint's corners move 4.6 cm)
+  double w_obst{1.0};           // C_obst weight (the highest footprint cost along the trajectory, 0..1)
+  double w_goal{0.5};           // C_goal weight, per metre still to go to G at the trajectory's end
+  double w_path{2.0};           // C_path weight, per metre off the centreline at the end
+  double w_heading{0.6};        // ... plus per radian between the heading and the way to the carrot at the end
+  double lookahead_m{0.8};      // the carrot: at least this far down the centreline past the end point's projection
+  double lookahead_per_offset{2.0};  // ... and at least this many times the end point's distance off the centreline
+  double c_max{0.99};           // trajectories with C_obst above this are discarded (1 = footprint overlaps)
+};
+void load(ParamReader& r, LocalPlannerParams& p);
+
+struct VelocityCommand {
+  double v_mps{0.0};
+  double w_rps{0.0};
+};
+
+struct PlanResult {
+  bool valid{false};         // false: no admissible trajectory, stop
+  VelocityCommand command;
+  double cost{0.0};
+  double obstacle_cost{0.0};
+  int evaluated{0};
+  int discarded{0};
+  std::vector<Transform2<frame::Odom, frame::Vehicle>> trajectory;  // the chosen one, for drawing
+};
+
+class LocalPlanner {
+ public:
+  explicit LocalPlanner(const LocalPlannerParams& params = {}) : params_(params) {}
+  // One planning cycle from pose at the current velocity.
+  PlanResult plan(const RollingCostmap& costmap, const DoorPath& path,
+                  const Transform2<frame::Odom, frame::Vehicle>& pose, const VelocityCommand& current) const;
+  const LocalPlannerParams& params() const { return params_; }
+
+ private:
+  LocalPlannerParams params_;
+};
+
+}  // namespace copilot

@@ -1,0 +1,112 @@
+#include "stack/mapping/costmap.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "stack/core/yaml_params.h"
+
+namespace copilot {
+namespace {
+
+// The URDF chair's footprint, approximately: 0.99 x 0.61 m, drive axle at mid-length.
+Polygon2 chair_footprint() { return Polygon2::rectangle({-0.495, -0.305}, {0.495, 0.305}); }
+
+using Pose = Transform2<frame::Odom, frame::Vehicle>;
+
+ObstacleScan fan(double range_m, bool hit, double half_angle_rad, int rays) {
+  ObstacleScan s;
+  for (int i = 0; i < rays; ++i) {
+    const double a = -half_angle_rad + 2.0 * half_angle_rad * i / (rays - 1);
+    s.rays.push_back({range_m * Eigen::Vector2d(std::cos(a), std::sin(a)), hit});
+  }
+  return s;
+}
+
+TEST(Costmap, MarksHitsClearsBeforeThemLeavesTheRestUnknown) {
+  RollingCostmap map({}, chair_footprint());
+  map.update(fan(2.0, true, 0.3, 61), Pose{});
+  EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kOccupied);
+  EXPECT_EQ(map.state_at({1.0, 0.0}), CellState::kFree);
+  EXPECT_EQ(map.state_at({0.2, 0.0}), CellState::kFree);
+  EXPECT_EQ(map.state_at({2.6, 0.0}), CellState::kUnknown);   // behind the obstacle
+  EXPECT_EQ(map.state_at({0.0, 2.0}), CellState::kUnknown);   // outside the fan
+  EXPECT_NEAR(map.distance_m({1.5, 0.0}), 0.5, 0.06);
+}
+
+TEST(Costmap, AMovedObstacleIsClearedByLaterRays) {
+  RollingCostmap map({}, chair_footprint());
+  map.update(fan(2.0, true, 0.3, 61), Pose{});
+  ASSERT_EQ(map.state_at({2.01, 0.0}), CellState::kOccupied);
+  // The obstacle went away: rays now end at 3 m on something else.
+  for (int i = 0; i < 4; ++i) map.update(fan(3.0, true, 0.3, 61), Pose{});
+  EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kFree);
+  EXPECT_EQ(map.state_at({3.01, 0.0}), CellState::kOccupied);
+  // Rays beyond max range clear up to it and mark nothing.
+  RollingCostmap far({}, chair_footprint());
+  far.update(fan(6.0, true, 0.1, 11), Pose{});
+  EXPECT_EQ(far.state_at({3.9, 0.0}), CellState::kFree);
+  EXPECT_EQ(far.state_at({4.2, 0.0}), CellState::kUnknown);
+}
+
+TEST(Costmap, FootprintIsLethalExactlyWhereThePolygonTouchesAnObstacle) {
+  RollingCostmap map({}, chair_footprint());
+  map.set_occupied({1.0, 0.0}, true);  // cell [1.00, 1.05) x [0, 0.05)
+  map.refresh();
+  // Facing it: the front edge at x + 0.495. Collides once within the margin (3 cm) of the cell.
+  EXPECT_FALSE(map.footprint_collides(Pose(0.40, 0.0, 0.0)));
+  EXPECT_TRUE(map.footprint_collides(Pose(0.49, 0.0, 0.0)));
+  // Turned 90 deg the chair is narrow that way: its side is only 0.305 m from the axle.
+  EXPECT_FALSE(map.footprint_collides(Pose(0.60, 0.0, std::numbers::pi / 2)));
+  EXPECT_TRUE(map.footprint_collides(Pose(0.68, 0.0, std::numbers::pi / 2)));
+  // A circle round the chair (radius 0.58) would collide at 0.6 m; the polygon does not.
+  EXPECT_LT(map.distance_m({0.60, 0.0}), 0.58);
+  // Costs: lethal at the obstacle, decaying with distance.
+  EXPECT_DOUBLE_EQ(map.cost_at({1.0, 0.0}), 1.0);
+  const double near = map.cost_at({1.0, 0.3}), farther = map.cost_at({1.0, 0.6});
+  EXPECT_GT(near, farther);
+  EXPECT_GT(farther, 0.0);
+  EXPECT_LT(near, 1.0);
+}
+
+TEST(Costmap, ThePolygonFitsAnEightyTwoCentimetreDoorACircleWouldNot) {
+  RollingCostmap map({}, chair_footprint());
+  // A wall along y at x = 1.5 with a 0.82 m opening centred on y = 0.
+  for (double y = -3.0; y <= 3.0; y += 0.02) {
+    if (std::abs(y) > 0.41) map.set_occupied({1.5, y}, true);
+  }
+  map.refresh();
+  for (double x = 0.0; x <= 3.0; x += 0.05) {
+    EXPECT_FALSE(map.footprint_collides(Pose(x, 0.0, 0.0))) << "x " << x;
+  }
+  EXPECT_TRUE(map.footprint_collides(Pose(1.5, 0.12, 0.0)));  // 12 cm off centre touches a jamb
+  EXPECT_LT(map.distance_m({1.5, 0.0}), std::hypot(0.495, 0.305));  // the circumscribed circle does not fit
+}
+
+TEST(Costmap, RollingKeepsWhatWasSeen) {
+  RollingCostmap map({}, chair_footprint());
+  map.update(fan(2.0, true, 0.3, 61), Pose{});
+  const Eigen::Vector2d origin = map.origin_m();
+  map.update(ObstacleScan{}, Pose(1.2, 0.0, 0.0));  // far enough from the centre to roll
+  EXPECT_NE(map.origin_m().x(), origin.x());
+  EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kOccupied);
+  EXPECT_EQ(map.state_at({1.0, 0.0}), CellState::kFree);
+  map.update(ObstacleScan{}, Pose(10.0, 0.0, 0.0));  // far away: all of it rolled out
+  EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kUnknown);
+}
+
+TEST(Costmap, BadParametersAreNamed) {
+  CostmapParams p;
+  ParamReader r = ParamReader::from_string("resolution_m: 0\n", "costmap.yaml");
+  try {
+    load(r, p);
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("costmap.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("size_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace copilot

@@ -1,0 +1,142 @@
+#include "stack/planning/local_planner.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "stack/planning/door_path.h"
+
+namespace copilot {
+namespace {
+
+using Pose = Transform2<frame::Odom, frame::Vehicle>;
+
+Polygon2 chair_footprint() { return Polygon2::rectangle({-0.495, -0.305}, {0.495, 0.305}); }
+
+// A 12 cm wall along y at x in [0, 0.12] with an 82 cm clear opening centred on y = 0.
+struct Wall {
+  std::vector<Polygon2> parts{Polygon2::rectangle({0.0, -4.0}, {0.12, -0.41}), Polygon2::rectangle({0.0, 0.41}, {0.12, 4.0})};
+  void draw(RollingCostmap& map) const {
+    const double r = map.params().resolution_m;
+    for (int iy = 0; iy < map.cells(); ++iy) {
+      for (int ix = 0; ix < map.cells(); ++ix) {
+        const Eigen::Vector2d c = map.origin_m() + r * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+        const Polygon2 cell = Polygon2::rectangle(c - Eigen::Vector2d::Constant(0.5 * r), c + Eigen::Vector2d::Constant(0.5 * r));
+        for (const auto& p : parts) {
+          if (p.intersects(cell)) map.set_occupied(c, true);
+        }
+      }
+    }
+    map.refresh();
+  }
+  bool touches(const Polygon2& footprint) const {
+    for (const auto& p : parts) {
+      if (p.intersects(footprint)) return true;
+    }
+    return false;
+  }
+};
+
+struct Outcome {
+  bool reached{false};
+  bool collided{false};
+  bool stuck{false};
+  double min_clearance_m{1e9};
+  double time_s{0.0};
+};
+
+// Closed loop on a kinematic unicycle: the planner's command applied for one period, again and again.
+Outcome drive(const Pose& start, const RollingCostmap& map, const Wall& wall, const LocalPlanner& planner) {
+  const DoorPathParams pp;
+  const Polygon2 fp = chair_footprint();
+  Pose q = start;
+  VelocityCommand cur;
+  Outcome o;
+  for (int k = 0; k < 600; ++k) {
+    const DoorPath path = make_door_path({0.0, 0.0}, 0.0, 0.82, q.translation_m, pp);
+    if (path.remaining_m(q.translation_m) <= 0.05) {
+      o.reached = true;
+      o.time_s = 0.1 * k;
+      return o;
+    }
+    const PlanResult r = planner.plan(map, path, q, cur);
+    if (!r.valid) {
+      o.stuck = true;
+      return o;
+    }
+    EXPECT_GE(r.evaluated, 400);
+    cur = r.command;
+    for (int s = 0; s < 10; ++s) {  // 10 ms steps of the same arc
+      const double mid = q.yaw_rad + 0.5 * cur.w_rps * 0.01;
+      q.translation_m += cur.v_mps * 0.01 * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+      q.yaw_rad = wrap_angle(q.yaw_rad + cur.w_rps * 0.01);
+      const Polygon2 placed = fp.transformed(q);
+      if (wall.touches(placed)) o.collided = true;
+      for (const auto& v : placed.vertices()) {
+        if (std::abs(v.x() - 0.06) < 0.06) o.min_clearance_m = std::min(o.min_clearance_m, 0.41 - std::abs(v.y()));
+      }
+    }
+  }
+  return o;
+}
+
+TEST(LocalPlanner, TakesTheChairThroughAnEightyTwoCentimetreOpeningFromTwentyStartPoses) {
+  RollingCostmap map({}, chair_footprint());
+  const Wall wall;
+  wall.draw(map);
+  const LocalPlanner planner;
+  int n = 0;
+  for (const double y : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+    for (const double yaw_deg : {-45.0, -15.0, 15.0, 45.0}) {
+      const Pose start(-3.0, y, yaw_deg * std::numbers::pi / 180.0);
+      const Outcome o = drive(start, map, wall, planner);
+      EXPECT_TRUE(o.reached) << "start y " << y << " yaw " << yaw_deg << (o.stuck ? ": no admissible trajectory" : ": timed out");
+      EXPECT_FALSE(o.collided) << "start y " << y << " yaw " << yaw_deg;
+      EXPECT_GT(o.min_clearance_m, 0.0) << "start y " << y << " yaw " << yaw_deg;
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, 20);
+}
+
+TEST(LocalPlanner, StopsWhenTheOpeningIsBlocked) {
+  RollingCostmap map({}, chair_footprint());
+  Wall wall;
+  wall.parts.push_back(Polygon2::rectangle({0.0, -0.41}, {0.12, 0.41}));  // closed
+  wall.draw(map);
+  const LocalPlanner planner;
+  const Outcome o = drive(Pose(-2.0, 0.0, 0.0), map, wall, planner);
+  EXPECT_FALSE(o.reached);
+  EXPECT_TRUE(o.stuck);
+  EXPECT_FALSE(o.collided);
+}
+
+TEST(LocalPlanner, SamplesOnlyInsideTheDynamicWindow) {
+  RollingCostmap map({}, chair_footprint());
+  map.refresh();
+  LocalPlannerParams p;
+  const LocalPlanner planner(p);
+  const DoorPath path = make_door_path({3.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
+  const PlanResult r = planner.plan(map, path, Pose{}, {0.2, 0.0});
+  ASSERT_TRUE(r.valid);
+  EXPECT_EQ(r.evaluated, p.v_samples * p.w_samples);
+  EXPECT_LE(std::abs(r.command.v_mps - 0.2), p.acc_mps2 * p.period_s + 1e-9);
+  EXPECT_LE(std::abs(r.command.w_rps), p.acc_rps2 * p.period_s + 1e-9);
+  EXPECT_GE(r.command.v_mps, p.v_min_mps);
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_GT(r.trajectory.back().x(), 0.2);
+}
+
+TEST(DoorPath, CentrelineAndGoalOneChairLengthPastTheSill) {
+  const DoorPath path = make_door_path({1.0, 2.0}, std::numbers::pi / 2, 0.9, {1.5, 0.0}, {});
+  EXPECT_NEAR(path.goal_m.x(), 1.0, 1e-12);
+  EXPECT_NEAR(path.goal_m.y(), 2.99, 1e-12);
+  EXPECT_NEAR(path.lateral_m({1.5, 0.0}), -0.5, 1e-12);  // right of the centreline looking through
+  EXPECT_NEAR(path.past_sill_m({1.5, 0.0}), -2.0, 1e-12);
+  EXPECT_LE(path.start_m.y(), 0.0);                       // starts behind the chair
+  EXPECT_NEAR((path.points.back() - path.goal_m).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace copilot
