@@ -1,6 +1,6 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-copilot_library(copilot_app SOURCES chair_svg.cpp bus_exercise.cpp calibration.cpp
-  DEPS copilot_perception copilot_io copilot_core
+copilot_library(copilot_app SOURCES chair_svg.cpp bus_exercise.cpp calibration.cpp copilot.cpp obstacle_scan.cpp
+  DEPS copilot_control copilot_planning copilot_mapping copilot_perception copilot_io copilot_core
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)
 
 copilot_executable(copilot-inspect SOURCES copilot_inspect_main.cpp DEPS copilot_app CLI11::CLI11)

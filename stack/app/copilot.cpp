@@ -1,0 +1,272 @@
+#include "stack/app/copilot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "stack/core/yaml_params.h"
+
+namespace copilot {
+
+static_assert(static_cast<int>(AidState::kStopped) == static_cast<int>(bus::ControlState::kStopped));
+static_assert(static_cast<int>(StopCause::kFault) == static_cast<int>(bus::StopReason::kFault));
+
+void load(ParamReader& r, CopilotConfig& c) {
+  r.section("fused", c.fused);
+  r.section("histogram", c.histogram);
+  r.section("validation", c.validation);
+  r.section("tracker", c.tracker);
+  r.section("obstacles", c.obstacles);
+  r.section("costmap", c.costmap);
+  r.section("path", c.path);
+  r.section("planner", c.planner);
+  r.section("velocity", c.velocity);
+  r.section("shared_control", c.shared);
+  r.field("control_period_s", c.control_period_s);
+  r.field("planning_period_s", c.planning_period_s);
+  r.field("display_period_s", c.display_period_s);
+  r.field("heartbeat_period_s", c.heartbeat_period_s);
+  r.field("frame_max_age_s", c.frame_max_age_s);
+  r.field("commit_distance_m", c.commit_distance_m);
+  r.field("goal_tolerance_m", c.goal_tolerance_m);
+  r.field("blocked_cycles", c.blocked_cycles);
+  r.ensure(c.control_period_s > 0.0 && c.control_period_s <= 0.05, "control_period_s", "must be in (0, 0.05] s (>= 20 Hz)");
+  r.ensure(c.planning_period_s > 0.0 && c.planning_period_s <= 0.1, "planning_period_s", "must be in (0, 0.1] s (>= 10 Hz)");
+  r.ensure(c.display_period_s > 0.0 && c.heartbeat_period_s > 0.0, "display_period_s", "periods must be positive");
+  r.ensure(c.blocked_cycles >= 1, "blocked_cycles", "must be at least 1");
+}
+
+CopilotConfig load_copilot_config(const std::string& path) {
+  ParamReader r = ParamReader::from_file(path);
+  CopilotConfig c;
+  load(r, c);
+  r.finish();
+  return c;
+}
+
+Copilot::Copilot(const ChairModel& chair, const CopilotConfig& config, std::vector<std::optional<DepthLut>> luts)
+    : chair_(chair),
+      config_(config),
+      luts_(std::move(luts)),
+      fuse_(chair.sensors, config.fused),
+      tracker_(config.tracker),
+      costmap_(config.costmap, chair.footprint),
+      odometry_({chair.metres_per_tick(), chair.wheel_separation_m}),
+      planner_(config.planner),
+      velocity_(config.velocity, chair.wheel_separation_m),
+      shared_(config.shared),
+      latest_(chair.sensors.size()),
+      have_(chair.sensors.size(), false) {
+  luts_.resize(chair.sensors.size());
+  fused_ = fuse_.geometry();
+  costmap_.refresh();
+}
+
+void Copilot::receive(const std::vector<bus::TimedFrame>& rx) {
+  for (const bus::TimedFrame& f : rx) {
+    bus::ChairMessage m;
+    if (receiver_.receive(f.frame, m) != bus::DecodeError::kNone) {
+      ++status_.bus_errors;
+      continue;
+    }
+    if (const auto* e = std::get_if<bus::Encoders>(&m)) {
+      odometry_.update(e->left_ticks, e->right_ticks, f.t_s);
+      encoders_t_ = f.t_s;
+    } else if (const auto* j = std::get_if<bus::Joystick>(&m)) {
+      joystick_x_ = j->x / 100.0;
+      joystick_y_ = j->y / 100.0;
+      joystick_t_ = f.t_s;
+    } else if (const auto* ev = std::get_if<bus::InputEvent>(&m)) {
+      head_array_mode_ = ev->mode == bus::DriveMode::kHeadArray;
+      if (ev->input == bus::InputId::kTraverseButton) {
+        if (ev->pressed) traverse_pressed_ = true;
+        continue;
+      }
+      int pad = -1;
+      if (ev->input == bus::InputId::kHeadArrayBack) pad = 0;
+      if (ev->input == bus::InputId::kHeadArrayLeft) pad = 1;
+      if (ev->input == bus::InputId::kHeadArrayRight) pad = 2;
+      if (pad < 0) continue;
+      const auto i = static_cast<std::size_t>(pad);
+      if (ev->pressed && !pads_[i]) {
+        pads_[i] = true;
+        pad_down_t_[i] = f.t_s;
+        pad_pressed_ = true;
+      } else if (!ev->pressed && pads_[i]) {
+        pads_[i] = false;
+        if (f.t_s - pad_down_t_[i] <= config_.shared.tap_max_s) tapped_ = true;
+      }
+    }
+    // MOTOR_DEMAND, DISPLAY and heartbeats of other nodes: nothing to do.
+  }
+}
+
+void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames) {
+  bool any = false;
+  double newest = -1e18;
+  for (std::size_t k = 0; k < frames.size() && k < latest_.size(); ++k) {
+    const DepthImage* img = frames[k];
+    if (!img) continue;
+    const auto& in = chair_.sensors[k].intrinsics;
+    if (img->width != in.width_px || img->height != in.height_px ||
+        img->mm.size() != static_cast<std::size_t>(img->width) * static_cast<std::size_t>(img->height)) {
+      ++status_.frames_rejected;
+      continue;
+    }
+    latest_[k].width = img->width;
+    latest_[k].height = img->height;
+    latest_[k].stamp_s = img->stamp_s;
+    latest_[k].mm.assign(img->mm.begin(), img->mm.end());
+    const auto& lut = luts_[k];
+    if (lut) {
+      if (lut->width != img->width || lut->height != img->height) {
+        ++status_.frames_rejected;
+        have_[k] = false;
+        continue;
+      }
+      lut->correct(latest_[k]);
+    }
+    have_[k] = true;
+    any = true;
+    newest = std::max(newest, img->stamp_s);
+  }
+  if (!any) return;
+  std::vector<const DepthImage*> use(latest_.size(), nullptr);
+  for (std::size_t k = 0; k < latest_.size(); ++k) {
+    if (have_[k] && newest - latest_[k].stamp_s <= config_.frame_max_age_s) use[k] = &latest_[k];
+  }
+  fuse_.fuse(use, fused_);
+  ++status_.frames_fused;
+  sensors_t_ = t_s;
+
+  const double floor_z = -fused_.origin_vehicle_m.z();
+  occupancy_histogram(fused_, config_.histogram, floor_z, columns_);
+  const auto door = nearest_door(validate_doors(find_gaps(columns_, config_.histogram), fused_, config_.validation, floor_z));
+  status_.last_detection = door;
+  const auto T = odometry_.pose();
+  tracker_.update(T, door);
+  status_.door = tracker_.track();
+
+  obstacle_scan(fused_, floor_z, config_.obstacles, scan_);
+  costmap_.update(scan_, T);
+}
+
+void Copilot::plan(double t_s) {
+  if (t_s < next_plan_t_) return;
+  next_plan_t_ = std::max(next_plan_t_ + config_.planning_period_s, t_s);
+  const auto T = odometry_.pose();
+  const auto& track = tracker_.track();
+  const AidState state = shared_.state();
+  if (state == AidState::kTraversing && committed_) {
+    // Follow the tracker's refinements of the committed door while it keeps it.
+    if (track && track->id == committed_->id) committed_ = *track;
+  } else if (track && track->available) {
+    committed_ = *track;  // the door a press would commit to
+  } else {
+    committed_.reset();
+  }
+  if (!committed_) {
+    status_.path.reset();
+    status_.plan = {};
+    blocked_ = 0;
+    return;
+  }
+  status_.path = make_door_path(committed_->centre_odom_m, committed_->yaw_odom_rad, committed_->width_m,
+                                T.translation_m, config_.path);
+  status_.plan = planner_.plan(costmap_, *status_.path, T, {odometry_.speed_mps(), odometry_.yaw_rate_rps()});
+  ++status_.plans;
+  blocked_ = status_.plan.valid ? 0 : blocked_ + 1;
+}
+
+void Copilot::control(double t_s, std::vector<can_frame>& tx) {
+  if (t_s >= next_control_t_) {
+    const double dt = next_control_t_ < -1e8 ? config_.control_period_s : std::min(t_s - (next_control_t_ - config_.control_period_s), 0.1);
+    next_control_t_ = std::max(next_control_t_ + config_.control_period_s, t_s + 0.5 * config_.control_period_s);
+
+    SharedControlInputs in;
+    in.t_s = t_s;
+    in.joystick_x = joystick_x_;
+    in.joystick_y = joystick_y_;
+    in.joystick_stamp_s = joystick_t_;
+    in.head_array_mode = head_array_mode_;
+    in.pad_back = pads_[0];
+    in.pad_left = pads_[1];
+    in.pad_right = pads_[2];
+    in.traverse_pressed = traverse_pressed_;
+    in.head_array_tapped = tapped_;
+    in.head_array_pressed = pad_pressed_;
+    traverse_pressed_ = tapped_ = pad_pressed_ = false;
+    const auto T = odometry_.pose();
+    in.door_available = tracker_.available();
+    const bool traversing = shared_.state() == AidState::kTraversing;
+    if (traversing && committed_) {
+      const auto& track = tracker_.track();
+      const bool kept = track && track->id == committed_->id;
+      const double dist = (committed_->centre_odom_m - T.translation_m).norm();
+      in.door_lost = !kept && dist > config_.commit_distance_m;
+      in.door_available = true;  // the committed door
+    } else if (traversing) {
+      in.door_lost = true;
+    }
+    in.plan_valid = committed_ && (status_.plan.valid || blocked_ < config_.blocked_cycles);
+    in.plan = status_.plan.valid ? status_.plan.command : VelocityCommand{};
+    in.at_goal = traversing && status_.path && status_.path->remaining_m(T.translation_m) <= config_.goal_tolerance_m;
+    in.sensors_stamp_s = sensors_t_;
+    in.encoders_stamp_s = encoders_t_;
+    in.fault = fault_;
+    const SharedControlOutput out = shared_.step(in);
+    if (out.state == AidState::kDone && status_.control.state != AidState::kDone) {
+      tracker_.reset();  // that door is behind the chair now
+      committed_.reset();
+    }
+    status_.control = out;
+    status_.pose = T;
+
+    const VelocityCommand target = out.drive ? out.command : VelocityCommand{};
+    status_.demand = velocity_.step(target, odometry_.wheel_speeds(), dt);
+    tx.push_back(encoder_.encode(bus::MotorDemand{status_.demand.left, status_.demand.right, status_.demand.enable}));
+  }
+  const bus::Display d{static_cast<bus::ControlState>(status_.control.state), static_cast<bus::StopReason>(status_.control.reason),
+                       status_.control.door_icon};
+  const bool changed = !display_sent_ || d.state != last_display_.state || d.reason != last_display_.reason ||
+                       d.door_icon != last_display_.door_icon;
+  if (changed || t_s >= next_display_t_) {
+    tx.push_back(encoder_.encode(d));
+    last_display_ = d;
+    display_sent_ = true;
+    next_display_t_ = t_s + config_.display_period_s;
+  }
+  if (t_s >= next_heartbeat_t_) {
+    const bus::NodeState ns = fault_ ? bus::NodeState::kFault
+                              : status_.control.state == AidState::kStopped ? bus::NodeState::kStopped
+                                                                             : bus::NodeState::kOperational;
+    tx.push_back(encoder_.encode(bus::Heartbeat{bus::NodeId::kStack, ns, static_cast<std::uint8_t>(status_.control.reason)}));
+    next_heartbeat_t_ = t_s + config_.heartbeat_period_s;
+  }
+}
+
+std::vector<can_frame> Copilot::step(double t_s, const std::vector<const DepthImage*>& frames,
+                                     const std::vector<bus::TimedFrame>& rx) {
+  std::vector<can_frame> tx;
+  try {
+    receive(rx);
+    if (!fault_) {
+      perceive(t_s, frames);
+      plan(t_s);
+    }
+  } catch (const std::exception&) {
+    fault_ = true;  // e.g. out of memory: stop the chair, say so, keep talking
+  }
+  control(t_s, tx);
+  return tx;
+}
+
+std::vector<can_frame> Copilot::stop_frames() {
+  std::vector<can_frame> tx;
+  tx.push_back(encoder_.encode(bus::MotorDemand{0.0, 0.0, false}));
+  tx.push_back(encoder_.encode(bus::Display{bus::ControlState::kStopped, bus::StopReason::kNone, false}));
+  tx.push_back(encoder_.encode(bus::Heartbeat{bus::NodeId::kStack, bus::NodeState::kStopped, 0}));
+  return tx;
+}
+
+}  // namespace copilot

@@ -1,0 +1,61 @@
+#include "stack/app/obstacle_scan.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "stack/core/yaml_params.h"
+
+namespace copilot {
+
+void load(ParamReader& r, ObstacleScanParams& p) {
+  r.field("min_height_m", p.min_height_m);
+  r.field("max_height_m", p.max_height_m);
+  r.field("min_pixels", p.min_pixels);
+  r.field("depth_window_m", p.depth_window_m);
+  r.field("max_range_m", p.max_range_m);
+  r.field("column_step", p.column_step);
+  r.ensure(p.max_height_m > p.min_height_m, "max_height_m", "must be above min_height_m");
+  r.ensure(p.min_pixels >= 1 && p.column_step >= 1, "min_pixels", "min_pixels and column_step must be >= 1");
+  r.ensure(p.max_range_m > 0.0 && p.depth_window_m > 0.0, "max_range_m", "max_range_m and depth_window_m must be positive");
+}
+
+void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanParams& p, ObstacleScan& out) {
+  out.origin_m = d.origin_vehicle_m.head<2>();
+  out.rays.clear();
+  std::vector<float> band;
+  band.reserve(static_cast<std::size_t>(d.height));
+  for (int u = 0; u < d.width; u += p.column_step) {
+    band.clear();
+    float farthest = 0.0f;
+    for (int v = 0; v < d.height; ++v) {
+      const float x = d.at(u, v);
+      if (x <= 0.0f || x > p.max_range_m) continue;
+      farthest = std::max(farthest, x);
+      const double h = d.z_at(v, x) - floor_z_F;
+      if (h >= p.min_height_m && h <= p.max_height_m) band.push_back(x);
+    }
+    ScanRay ray;
+    bool have = false;
+    if (static_cast<int>(band.size()) >= p.min_pixels) {
+      std::sort(band.begin(), band.end());
+      // The nearest depth with min_pixels returns inside the window.
+      for (std::size_t i = 0; i + static_cast<std::size_t>(p.min_pixels) <= band.size(); ++i) {
+        if (band[i + static_cast<std::size_t>(p.min_pixels) - 1] - band[i] <= p.depth_window_m) {
+          const double x = band[i];
+          ray.end_m = out.origin_m + Eigen::Vector2d(x, d.y_at(u, x));
+          ray.hit = true;
+          have = true;
+          break;
+        }
+      }
+    }
+    if (!have && farthest > 0.0f) {
+      ray.end_m = out.origin_m + Eigen::Vector2d(farthest, d.y_at(u, farthest));
+      ray.hit = false;
+      have = true;
+    }
+    if (have) out.rays.push_back(ray);
+  }
+}
+
+}  // namespace copilot
