@@ -8,3 +8,6 @@ target_compile_definitions(copilot-inspect PRIVATE COPILOT_SOURCE_DIR="${PROJECT
 
 copilot_executable(copilot-calibrate SOURCES copilot_calibrate_main.cpp DEPS copilot_app CLI11::CLI11)
 target_compile_definitions(copilot-calibrate PRIVATE COPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+copilot_executable(copilot SOURCES copilot_main.cpp DEPS copilot_app CLI11::CLI11)
+target_compile_definitions(copilot PRIVATE COPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

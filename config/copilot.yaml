@@ -1,0 +1,36 @@
+# The stack's parameters (copilot --config). Every key is checked: an unknown or
+# mistyped key is an error naming this file and the line. Keys left out keep the
+# defaults documented beside each field in the C++ structs (stack/*/…_params).
+control_period_s: 0.01        # MOTOR_DEMAND at 100 Hz
+planning_period_s: 0.1        # local planner at 10 Hz
+commit_distance_m: 1.2        # keep the committed door this close to it when the jambs leave the view
+goal_tolerance_m: 0.05
+
+tracker:
+  min_hits: 3                 # consecutive detections before the door icon shows
+  max_misses: 10
+
+costmap:
+  size_m: 8.0                 # rolling window centred on the chair
+  resolution_m: 0.05
+  margin_m: 0.03              # the footprint polygon is lethal this close to an obstacle
+
+planner:
+  v_min_mps: 0.1              # the paper's defaults
+  v_max_mps: 0.4
+  w_max_rps: 0.3
+  v_samples: 20               # 20 x 21 = 420 trajectories per cycle
+  w_samples: 21
+  horizon_s: 2.0
+
+velocity:
+  acc_mps2: 0.6               # comfort limits on the body velocity
+  acc_rps2: 1.2
+  pid:
+    kp: 2.0
+    ki: 2.0
+
+shared_control:
+  override_threshold: 0.2     # joystick fraction that takes control back during a traversal
+  sensors_timeout_s: 0.3
+  encoders_timeout_s: 0.1
