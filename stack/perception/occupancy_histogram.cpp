@@ -59,6 +59,19 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
   }
 }
 
+Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, int step, const Eigen::Vector2d& from,
+                               double run_m) {
+  Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+  for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(c.size()); k += step) {
+    const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
+    if (!b.valid) continue;
+    const Eigen::Vector2d d = Eigen::Vector2d(b.x_m, b.y_m) - from;
+    if (d.norm() > run_m) break;
+    if (d.norm() > 0.5 * run_m) dir = d.normalized();
+  }
+  return dir;
+}
+
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const HistogramParams& p) {
   // A jamb pair of an ADA door at up to 45 deg lies within this depth of each other.
   constexpr double kMaxJambDepthDifference_m = 1.3;
@@ -94,21 +107,9 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       const double x = xs[xs.size() / 5];
       return Eigen::Vector2d(x, c[edge].y_m);
     };
-    // The wall beside each jamb: from the jamb to the farthest boundary within wall_run_m of it.
-    const auto wall = [&](std::size_t edge, int step, const Eigen::Vector2d& from) {
-      Eigen::Vector2d dir = Eigen::Vector2d::Zero();
-      for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(n); k += step) {
-        const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
-        if (!b.valid) continue;
-        const Eigen::Vector2d d = Eigen::Vector2d(b.x_m, b.y_m) - from;
-        if (d.norm() > p.wall_run_m) break;
-        if (d.norm() > 0.5 * p.wall_run_m) dir = d.normalized();
-      }
-      return dir;
-    };
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
-    gap.left_wall_dir = wall(left, -1, gap.left_m);
-    gap.right_wall_dir = wall(right, +1, gap.right_m);
+    gap.left_wall_dir = wall_direction(c, static_cast<int>(left), -1, gap.left_m, p.wall_run_m);
+    gap.right_wall_dir = wall_direction(c, static_cast<int>(right), +1, gap.right_m, p.wall_run_m);
     gaps.push_back(gap);
     left = right - 1;
   }

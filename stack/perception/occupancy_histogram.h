@@ -63,4 +63,10 @@ struct DoorwayGap {
 // the wall face that is the door plane.
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& columns, const HistogramParams& params);
 
+// The direction the boundaries run beside a jamb: from `from` to the farthest
+// valid boundary within run_m of it, walking from column `edge` by `step` (+-1);
+// zero if none lies farther than half of run_m. Shared by both detectors.
+Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& columns, int edge, int step,
+                               const Eigen::Vector2d& from, double run_m);
+
 }  // namespace copilot

@@ -1,0 +1,141 @@
+// The feature-based boundary detector (eq. (4) edge sums, Harris corners of
+// H(x, y)) on simulated frames from both chair sensors, validated by the
+// unchanged VALIDATE-DOORS (the simulator is the test's fixture).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/render/depth_renderer.h"
+#include "sim/sensor/depth_camera.h"
+#include "stack/core/yaml_params.h"
+#include "stack/perception/door_validation.h"
+#include "stack/perception/feature_detector.h"
+#include "stack/perception/warp_fuse.h"
+#include "worlds/world_geometry.h"
+
+namespace copilot {
+namespace {
+
+const ChairModel& chair() {
+  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
+  return m;
+}
+
+struct Seen {
+  FusedDepth fused;
+  FeatureBoundaries features;
+  std::vector<DoorCandidate> candidates;
+  std::optional<DoorDetection> door;
+  Transform2<frame::World, frame::Vehicle> T_world_vehicle;
+};
+
+Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09") {
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  sim::DepthRenderer renderer(s, g, &chair());
+  const Transform3<frame::World, frame::Vehicle> T(rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0),
+                                                   Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0));
+  std::vector<DepthImage> frames(chair().sensors.size());
+  std::vector<const DepthImage*> ptrs;
+  for (std::size_t k = 0; k < chair().sensors.size(); ++k) {
+    sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset(preset), s.seed);
+    sensor.capture(T, 0.0, 0, frames[k]);
+    ptrs.push_back(&frames[k]);
+  }
+  Seen seen;
+  WarpFuse fuse(chair().sensors);
+  fuse.fuse(ptrs, seen.fused);
+  const double floor_z = -seen.fused.origin_vehicle_m.z();
+  FeatureDetector detector;
+  seen.features = detector.detect(seen.fused, floor_z);
+  seen.candidates = validate_doors(seen.features.gaps, seen.fused, DoorValidationParams{}, floor_z);
+  seen.door = nearest_door(seen.candidates);
+  seen.T_world_vehicle = T.planar();
+  return seen;
+}
+
+worlds::Scenario doorway(double width_m, double x, double y, double yaw_deg) {
+  worlds::Scenario s;
+  s.seed = 3;
+  s.layout = worlds::Layout::kDoorway;
+  s.doorway.width_m = width_m;
+  s.beyond.type = worlds::Beyond::kRoom;
+  s.chair = {x, y, yaw_deg};
+  return s;
+}
+
+TEST(FeatureDetector, FindsTheJambsOfADoorwayWithItsWidthAndCentre) {
+  for (const auto& [width, x, y, yaw] : {std::tuple{0.90, -2.0, 0.0, 0.0}, std::tuple{0.85, -1.6, 0.3, 10.0},
+                                         std::tuple{1.20, -2.8, -0.5, 10.0}, std::tuple{1.0, -2.5, 0.6, -8.0}}) {
+    const Seen seen = look(doorway(width, x, y, yaw));
+    ASSERT_TRUE(seen.door.has_value()) << "no door at width " << width << " from (" << x << ", " << y << ", " << yaw
+                                       << "), " << seen.features.gaps.size() << " gaps";
+    const DoorDetection& d = *seen.door;
+    const Eigen::Vector2d centre_world = seen.T_world_vehicle * d.centre_m;
+    const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
+    std::printf("width %.2f from (%.1f, %.1f, %.0f deg): measured %.3f m, centre (%.3f, %.3f), yaw %.1f deg\n", width,
+                x, y, yaw, d.width_m, centre_world.x(), centre_world.y(), yaw_world * 180 / std::numbers::pi);
+    EXPECT_NEAR(d.width_m, width, 0.03);
+    EXPECT_NEAR(centre_world.x(), 0.0, 0.05);
+    EXPECT_NEAR(centre_world.y(), 0.0, 0.03);
+    EXPECT_NEAR(yaw_world, 0.0, 6.0 * std::numbers::pi / 180.0);
+    // The jambs are eq. (4) edge columns: the left jamb's column carries a left-edge sum.
+    const DoorwayGap* gap = nullptr;
+    for (std::size_t i = 0; i < seen.features.gaps.size(); ++i) {
+      if (seen.candidates[i].rejection == DoorRejection::kNone) gap = &seen.features.gaps[i];
+    }
+    ASSERT_NE(gap, nullptr);
+    EXPECT_GT(seen.features.left_edge_m[static_cast<std::size_t>(gap->left_column)], 0.0);
+    EXPECT_GT(seen.features.right_edge_m[static_cast<std::size_t>(gap->right_column)], 0.0);
+  }
+}
+
+TEST(FeatureDetector, HarrisCornersOfTheGroundHistogramLieAtTheJambs) {
+  const Seen seen = look(doorway(0.90, -2.0, 0.0, 0.0), "ideal");
+  // The wall's two ends at the opening, in F: x = 2 m less F's offset ahead of the chair, y = +-0.45 m.
+  const double x = 2.0 - seen.fused.origin_vehicle_m.x();
+  for (const double y : {0.45, -0.45}) {
+    double best = 1e9;
+    for (const GroundCorner& c : seen.features.corners) best = std::min(best, (c.xy_m - Eigen::Vector2d(x, y)).norm());
+    EXPECT_LT(best, 0.12) << "no Harris corner near the jamb at y = " << y;
+  }
+  ASSERT_EQ(seen.features.confirmed_jambs.size(), seen.features.gaps.size());
+  ASSERT_FALSE(seen.features.gaps.empty());
+  int most = 0;
+  for (const int n : seen.features.confirmed_jambs) most = std::max(most, n);
+  EXPECT_EQ(most, 2);
+}
+
+TEST(FeatureDetector, APlainWallHasNoPassableOpening) {
+  // A doorway closed by a sliding leaf in front of it: one wall surface with a 6.5 cm step.
+  worlds::Scenario s = doorway(0.9, -2.0, 0.0, 0.0);
+  s.door.type = worlds::DoorType::kSliding;
+  s.door.open_fraction = 0.0;
+  for (const auto& [x, y, yaw] : {std::tuple{-2.0, 0.0, 0.0}, std::tuple{-1.5, 0.4, 15.0}}) {
+    s.chair = {x, y, yaw};
+    const Seen seen = look(s);
+    EXPECT_FALSE(seen.door.has_value()) << "a door offered in a closed wall from (" << x << ", " << y << ")";
+    for (const auto& c : seen.candidates) EXPECT_NE(c.rejection, DoorRejection::kNone);
+    // No jamb-sized edges: the wall is one surface.
+    double strongest = 0.0;
+    for (std::size_t u = 0; u < seen.features.left_edge_m.size(); ++u) {
+      strongest = std::max({strongest, seen.features.left_edge_m[u], seen.features.right_edge_m[u]});
+    }
+    EXPECT_LT(strongest, FeatureParams{}.min_edge_height_m);
+  }
+}
+
+TEST(FeatureDetector, ParamsLoadStrictly) {
+  FeatureParams p;
+  ParamReader ok = ParamReader::from_string("min_edge_height_m: 0.6\ncell_m: 0.04\n", "features.yaml");
+  load(ok, p);
+  ok.finish();
+  EXPECT_DOUBLE_EQ(p.min_edge_height_m, 0.6);
+  EXPECT_DOUBLE_EQ(p.cell_m, 0.04);
+  ParamReader bad = ParamReader::from_string("harris_aperture: 4\n", "features.yaml");
+  EXPECT_THROW(load(bad, p), ParamError);
+}
+
+}  // namespace
+}  // namespace copilot
