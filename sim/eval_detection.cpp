@@ -6,10 +6,12 @@
 #include <memory>
 #include <numbers>
 #include <ostream>
+#include <stdexcept>
 
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "stack/perception/door_validation.h"
+#include "stack/perception/feature_detector.h"
 #include "stack/perception/occupancy_histogram.h"
 #include "stack/perception/warp_fuse.h"
 #include "worlds/generator.h"
@@ -27,11 +29,20 @@ double median_abs(std::vector<double> v) {
 
 }  // namespace
 
+Detector parse_detector(const std::string& n, const std::string& flag) {
+  if (n == "histogram") return Detector::kHistogram;
+  if (n == "features") return Detector::kFeatures;
+  throw std::invalid_argument(flag + " '" + n + "': expected 'histogram' or 'features'");
+}
+
+const char* name(Detector d) { return d == Detector::kFeatures ? "features" : "histogram"; }
+
 std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& scenarios, const ChairModel& chair,
                                            const EvalDetectionParams& params) {
   std::vector<PoseResult> results;
   WarpFuse fuse(chair.sensors);
   const HistogramParams hp;
+  FeatureDetector features;
   const DoorValidationParams vp;
   FusedDepth fused;
   std::vector<ColumnBoundary> columns;
@@ -60,8 +71,14 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
       ++frame;
       fuse.fuse(ptrs, fused);
       const double floor_z = -fused.origin_vehicle_m.z();
-      occupancy_histogram(fused, hp, floor_z, columns);
-      const auto candidates = validate_doors(find_gaps(columns, hp), fused, vp, floor_z);
+      std::vector<DoorwayGap> gaps;
+      if (params.detector == Detector::kFeatures) {
+        gaps = features.detect(fused, floor_z).gaps;
+      } else {
+        occupancy_histogram(fused, hp, floor_z, columns);
+        gaps = find_gaps(columns, hp);
+      }
+      const auto candidates = validate_doors(gaps, fused, vp, floor_z);
       const auto door = nearest_door(candidates);
 
       PoseResult r;

@@ -13,7 +13,14 @@
 
 namespace copilot::sim {
 
+// Which boundary detector feeds VALIDATE-DOORS.
+enum class Detector { kHistogram, kFeatures };
+// "histogram" or "features"; throws std::invalid_argument naming `flag` and the allowed values.
+Detector parse_detector(const std::string& name, const std::string& flag = "--detector");
+const char* name(Detector d);
+
 struct EvalDetectionParams {
+  Detector detector{Detector::kHistogram};
   std::vector<double> approach_fractions{1.0, 0.7, 0.45};  // poses: the start pose scaled towards the door
   double min_distance_m{1.0};  // poses whose door distance lies in [min, max] count towards recall
   double max_distance_m{3.0};

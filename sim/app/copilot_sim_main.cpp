@@ -248,9 +248,8 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
 
 int cmd_eval_detection(const std::string& dir, const std::string& detector, const std::string& json_path,
                        const std::string& urdf, const sim::StructuredLightParams& params) {
-  if (detector != "histogram") {
-    throw std::runtime_error("--detector '" + detector + "': only 'histogram' exists so far (the feature detector is issue 5's next step)");
-  }
+  sim::EvalDetectionParams ep;
+  ep.detector = sim::parse_detector(detector, "--detector");
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
@@ -260,12 +259,11 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
   std::vector<worlds::Scenario> scenarios;
   for (const auto& f : files) scenarios.push_back(worlds::load_scenario(f));
   const ChairModel chair = load_chair_model(urdf);
-  sim::EvalDetectionParams ep;
   ep.sensor = params;
   const auto results = sim::evaluate_detection(scenarios, chair, ep);
   const sim::EvalSummary s = sim::summarize(results);
   std::printf("%zu scenarios from %s, %d poses, detector %s, sensor %s\n", scenarios.size(), dir.c_str(), s.poses,
-              detector.c_str(), params.preset.c_str());
+              sim::name(ep.detector), params.preset.c_str());
   std::printf("  recall, door in view at %.0f-%.0f m: %d / %d = %.1f %%\n", ep.min_distance_m, ep.max_distance_m, s.true_positives,
               s.positives_in_range, 100.0 * s.recall());
   std::printf("  false positives:          %d (wrong opening or no door there)\n", s.false_positives);
@@ -358,7 +356,7 @@ int main(int argc, char** argv) {
   std::string json_path;
   auto* eval = app.add_subcommand("eval-detection", "score the stack's door detection on rendered scenarios: recall, false positives, errors");
   eval->add_option("--scenarios", scenarios_dir, "folder of scenario YAMLs (copilot-sim generate)")->required()->check(CLI::ExistingDirectory);
-  eval->add_option("--detector", detector, "histogram (features: not yet)")->capture_default_str();
+  eval->add_option("--detector", detector, "boundary detector: histogram (occupancy histogram, §4.3.2) or features (depth edges + Harris, §4.3.1)")->capture_default_str();
   eval->add_option("--json", json_path, "write the summary and every pose's result as JSON");
   eval->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
   eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);

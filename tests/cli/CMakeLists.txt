@@ -84,9 +84,12 @@ add_test(NAME cli.sim_eval_detection_generate COMMAND ${SIM} generate --profile 
 add_test(NAME cli.sim_eval_detection COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --json ${OUT}/eval.json)
 set_tests_properties(cli.sim_eval_detection PROPERTIES DEPENDS cli.sim_eval_detection_generate
   PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector histogram.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+")
-add_test(NAME cli.sim_eval_detection_bad_detector COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector features)
+add_test(NAME cli.sim_eval_detection_features COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector features)
+set_tests_properties(cli.sim_eval_detection_features PROPERTIES DEPENDS cli.sim_eval_detection_generate
+  PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector features.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+")
+add_test(NAME cli.sim_eval_detection_bad_detector COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector hough)
 set_tests_properties(cli.sim_eval_detection_bad_detector PROPERTIES DEPENDS cli.sim_eval_detection_generate
-  PASS_REGULAR_EXPRESSION "--detector 'features': only 'histogram' exists so far")
+  PASS_REGULAR_EXPRESSION "--detector 'hough': expected 'histogram' or 'features'")
 
 # copilot-calibrate, on simulated wall captures
 set(CAL $<TARGET_FILE:copilot-calibrate>)
