@@ -1,7 +1,9 @@
-// The stack's door detection per frame pair on one core: warp & fuse of two VGA
-// frames, the occupancy histogram, finding the openings, VALIDATE-DOORS, and the
-// whole pipeline. Frames are rendered once (carmine-1.09) from a generated paper scene.
-//   build/bench/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// The stack's door detection per frame pair on one core: the depth LUT correction
+// of a VGA frame, warp & fuse of two VGA frames, the occupancy histogram (and
+// finding the openings), the feature detector, VALIDATE-DOORS, and the whole
+// pipeline with either detector. Frames are rendered once (carmine-1.09) from a
+// generated paper scene.
+//   taskset -c 0 build/bench/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
 
@@ -10,7 +12,9 @@
 
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
+#include "stack/perception/depth_lut.h"
 #include "stack/perception/door_validation.h"
+#include "stack/perception/feature_detector.h"
 #include "stack/perception/occupancy_histogram.h"
 #include "stack/perception/warp_fuse.h"
 #include "worlds/world_geometry.h"
@@ -47,6 +51,32 @@ Frames& frames() {
   return f;
 }
 
+void BM_LutCorrection(benchmark::State& state) {
+  // A LUT with a different, plausible quadratic at every pixel (K within about +-3 % over 0.5-4 m).
+  const DepthImage& frame = frames().images[0];
+  DepthLut lut;
+  lut.width = frame.width;
+  lut.height = frame.height;
+  const auto n = static_cast<std::size_t>(frame.width * frame.height);
+  lut.a.resize(n);
+  lut.b.resize(n);
+  lut.c.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float t = static_cast<float>(i % 997) / 997.0f - 0.5f;
+    lut.a[i] = 0.002f * t;
+    lut.b[i] = -0.004f * t;
+    lut.c[i] = 1.0f + 0.01f * t;
+  }
+  DepthImage work = frame;
+  for (auto _ : state) {
+    state.PauseTiming();
+    work.mm = frame.mm;
+    state.ResumeTiming();
+    lut.correct(work);
+    benchmark::DoNotOptimize(work.mm.data());
+  }
+}
+
 void BM_WarpFuseTwoVga(benchmark::State& state) {
   WarpFuse fuse(frames().chair.sensors);
   FusedDepth out;
@@ -65,6 +95,17 @@ void BM_OccupancyHistogram(benchmark::State& state) {
     occupancy_histogram(fused, HistogramParams{}, -fused.origin_vehicle_m.z(), columns);
     benchmark::DoNotOptimize(find_gaps(columns, HistogramParams{}));
   }
+}
+
+void BM_FeatureDetection(benchmark::State& state) {
+  WarpFuse fuse(frames().chair.sensors);
+  FusedDepth fused;
+  fuse.fuse(frames().ptrs, fused);
+  FeatureDetector detector;
+  const double floor_z = -fused.origin_vehicle_m.z();
+  for (auto _ : state) benchmark::DoNotOptimize(detector.detect(fused, floor_z).gaps.data());
+  state.counters["gaps"] = static_cast<double>(detector.result().gaps.size());
+  state.counters["corners"] = static_cast<double>(detector.result().corners.size());
 }
 
 void BM_ValidateDoors(benchmark::State& state) {
@@ -95,10 +136,27 @@ void BM_WholePipeline(benchmark::State& state) {
   state.counters["door_found"] = static_cast<double>(found) / static_cast<double>(state.iterations());
 }
 
+void BM_WholePipelineFeatures(benchmark::State& state) {
+  WarpFuse fuse(frames().chair.sensors);
+  FusedDepth fused;
+  FeatureDetector detector;
+  const DoorValidationParams vp;
+  int found = 0;
+  for (auto _ : state) {
+    fuse.fuse(frames().ptrs, fused);
+    const double floor_z = -fused.origin_vehicle_m.z();
+    found += nearest_door(validate_doors(detector.detect(fused, floor_z).gaps, fused, vp, floor_z)).has_value() ? 1 : 0;
+  }
+  state.counters["door_found"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+}
+
+BENCHMARK(BM_LutCorrection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WarpFuseTwoVga)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OccupancyHistogram)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeatureDetection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidateDoors)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WholePipeline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WholePipelineFeatures)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
