@@ -26,6 +26,8 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("jump_m", p.jump_m);
   r.field("jamb_columns", p.jamb_columns);
   r.field("wall_run_m", p.wall_run_m);
+  r.field("passage_from_m", p.passage_from_m);
+  r.field("passage_depth_m", p.passage_depth_m);
   r.field("cell_m", p.cell_m);
   r.field("grid_depth_m", p.grid_depth_m);
   r.field("grid_half_width_m", p.grid_half_width_m);
@@ -43,6 +45,7 @@ void load(ParamReader& r, FeatureParams& p) {
   r.ensure(p.min_edge_height_m > 0.0, "min_edge_height_m", "must be positive");
   r.ensure(p.weak_edge_fraction > 0.0 && p.weak_edge_fraction <= 1.0, "weak_edge_fraction", "must be in (0, 1]");
   r.ensure(p.jump_m > 0.0, "jump_m", "must be positive");
+  r.ensure(p.passage_from_m < p.passage_depth_m, "passage_depth_m", "must exceed passage_from_m");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
   r.ensure(p.cell_m >= 0.01 && p.cell_m <= 0.5, "cell_m", "must be in [0.01, 0.5]");
   r.ensure(p.grid_depth_m > p.cell_m && p.grid_half_width_m > p.cell_m, "grid_depth_m",
@@ -303,6 +306,7 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       g.right_m = r.xy;
       g.left_wall_dir = wall_direction(cols, l.column, -1, l.xy, p.wall_run_m);
       g.right_wall_dir = wall_direction(cols, r.column, +1, r.xy, p.wall_run_m);
+      narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m);
       out_.gaps.push_back(g);
       out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));
       break;  // the first right jamb closes the opening

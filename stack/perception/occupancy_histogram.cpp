@@ -18,6 +18,9 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("jamb_columns", p.jamb_columns);
   r.field("jamb_skip_columns", p.jamb_skip_columns);
   r.field("wall_run_m", p.wall_run_m);
+  r.field("passage_from_m", p.passage_from_m);
+  r.field("passage_depth_m", p.passage_depth_m);
+  r.ensure(p.passage_from_m < p.passage_depth_m, "passage_depth_m", "must exceed passage_from_m");
   r.ensure(p.jamb_skip_columns >= 0 && p.jamb_skip_columns <= 50, "jamb_skip_columns", "must be in 0..50");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
   r.ensure(p.floor_height_m < p.ceiling_height_m, "ceiling_height_m", "must exceed floor_height_m");
@@ -57,6 +60,37 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
     b.y_m = b.slope * median;
     b.height_m = height;
   }
+}
+
+void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c, double from_m, double depth_m) {
+  const Eigen::Vector2d L = g.left_m;
+  const Eigen::Vector2d across = g.right_m - L;
+  const double width = across.norm();
+  if (width <= 0.0) return;
+  const Eigen::Vector2d along = across / width;
+  Eigen::Vector2d normal(-along.y(), along.x());  // perpendicular to the door line ...
+  if (normal.x() < 0.0) normal = -normal;         // ... pointing away from the chair
+  double left_t = 0.0, right_t = 1.0;
+  int left_col = g.left_column, right_col = g.right_column;
+  for (int u = g.left_column + 1; u < g.right_column; ++u) {
+    const ColumnBoundary& b = c[static_cast<std::size_t>(u)];
+    if (!b.valid) continue;
+    const Eigen::Vector2d p = Eigen::Vector2d(b.x_m, b.y_m) - L;
+    const double s = p.dot(normal);
+    if (s < from_m || s > depth_m) continue;
+    const double t = p.dot(along) / width;
+    if (t < 0.5 && t > left_t) {
+      left_t = t;
+      left_col = u;
+    } else if (t >= 0.5 && t < right_t) {
+      right_t = t;
+      right_col = u;
+    }
+  }
+  g.left_m = L + left_t * across;
+  g.right_m = L + right_t * across;
+  g.left_column = std::max(left_col, g.left_column);
+  g.right_column = std::min(right_col, g.right_column);
 }
 
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, int step, const Eigen::Vector2d& from,
@@ -110,6 +144,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
     gap.left_wall_dir = wall_direction(c, static_cast<int>(left), -1, gap.left_m, p.wall_run_m);
     gap.right_wall_dir = wall_direction(c, static_cast<int>(right), +1, gap.right_m, p.wall_run_m);
+    narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m);
     gaps.push_back(gap);
     left = right - 1;
   }

@@ -27,6 +27,8 @@ struct HistogramParams {
   int jamb_skip_columns{0};        // columns next to an opening left out when placing the jamb
   int jamb_columns{12};            // the columns beyond those whose near (20th-percentile) depth places the jamb
   double wall_run_m{0.25};         // how far beside a jamb the wall's direction is measured
+  double passage_from_m{0.2};      // a boundary between the jambs from this far past the door line (the reveal is nearer) ...
+  double passage_depth_m{0.99};    // ... to this far past it (a door leaf) narrows the opening
 };
 void load(ParamReader& r, HistogramParams& p);
 
@@ -62,6 +64,14 @@ struct DoorwayGap {
 // columns beside it: seen at an angle, the doorway's reveal shows there, behind
 // the wall face that is the door plane.
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& columns, const HistogramParams& params);
+
+// Narrows a gap to its clear opening: a boundary seen between the jambs that
+// stands in the passage (from from_m to depth_m past the door line, e.g. a
+// hinged leaf) moves the jamb on its side of the middle to the
+// boundary's projection on the door line, and that jamb's column to its column.
+// Shared by both detectors.
+void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, double from_m,
+                             double depth_m);
 
 // The direction the boundaries run beside a jamb: from `from` to the farthest
 // valid boundary within run_m of it, walking from column `edge` by `step` (+-1);

@@ -153,5 +153,27 @@ TEST(DoorDetection, ImpassableGapsAndBlockedDoorsAreNotOffered) {
   EXPECT_FALSE(look(corridor).door.has_value());
 }
 
+TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
+  // A door line at x = 2 m from y = +0.45 (left, column 0) to -0.45 (right, column 10).
+  std::vector<ColumnBoundary> c(11);
+  const auto at = [&](int u, double x, double y) {
+    c[static_cast<std::size_t>(u)] = {true, x, y, 1.0, y / x};
+  };
+  at(2, 2.6, 0.39);   // a leaf 0.6 m past the line, 6 cm into the opening from the left
+  at(5, 2.1, 0.0);    // 10 cm past the line: the reveal's depth, ignored
+  at(8, 4.0, -0.3);   // the room behind: beyond the passage
+  DoorwayGap g;
+  g.left_column = 0;
+  g.right_column = 10;
+  g.left_m = {2.0, 0.45};
+  g.right_m = {2.0, -0.45};
+  narrow_to_clear_opening(g, c, 0.2, 0.99);
+  EXPECT_NEAR(g.left_m.y(), 0.39, 1e-9);
+  EXPECT_NEAR(g.left_m.x(), 2.0, 1e-9);
+  EXPECT_EQ(g.left_column, 2);
+  EXPECT_NEAR(g.right_m.y(), -0.45, 1e-9);
+  EXPECT_EQ(g.right_column, 10);
+}
+
 }  // namespace
 }  // namespace copilot
