@@ -42,11 +42,11 @@ WarpFuse::WarpFuse(const std::vector<SensorMount>& sensors, const FusedImagePara
     r.height = s.intrinsics.height_px;
     const Eigen::Matrix3d R = s.T_vehicle_sensor.rotation();  // F has the vehicle's orientation
     r.origin_F = (s.T_vehicle_sensor.translation() - mid).cast<float>();
-    r.ray.resize(static_cast<std::size_t>(r.width * r.height));
-    for (int v = 0; v < r.height; ++v) {
-      for (int u = 0; u < r.width; ++u) {
-        r.ray[static_cast<std::size_t>(v * r.width + u)] = (R * s.intrinsics.unproject(u, v)).cast<float>();
-      }
+    // Only the pixels fuse() reads (every stride-th in u and v), packed: a quarter of the memory at stride 2.
+    r.ray.clear();
+    r.ray.reserve(static_cast<std::size_t>(((r.width + p.stride - 1) / p.stride) * ((r.height + p.stride - 1) / p.stride)));
+    for (int v = 0; v < r.height; v += p.stride) {
+      for (int u = 0; u < r.width; u += p.stride) r.ray.push_back((R * s.intrinsics.unproject(u, v)).cast<float>());
     }
     sensors_.push_back(std::move(r));
   }
@@ -70,13 +70,13 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
       ++rejected_;
       continue;
     }
+    const Eigen::Vector3f* rays = s.ray.data();
     for (int v = 0; v < s.height; v += stride) {
       const std::uint16_t* row = &img->mm[static_cast<std::size_t>(v * s.width)];
-      const Eigen::Vector3f* rays = &s.ray[static_cast<std::size_t>(v * s.width)];
-      for (int u = 0; u < s.width; u += stride) {
+      for (int u = 0; u < s.width; u += stride, ++rays) {
         if (!row[u]) continue;
         const float z = 1e-3f * static_cast<float>(row[u]);
-        const Eigen::Vector3f p = s.origin_F + z * rays[u];
+        const Eigen::Vector3f p = s.origin_F + z * *rays;
         if (p.x() <= 0.05f) continue;
         const float inv = 1.0f / p.x();
         const float uu = cx - fx * p.y() * inv + 0.5f;

@@ -61,7 +61,7 @@ class WarpFuse {
     int width{0};
     int height{0};
     Eigen::Vector3f origin_F;          // sensor centre in F
-    std::vector<Eigen::Vector3f> ray;  // per pixel, F frame, scaled so that depth z multiplies it
+    std::vector<Eigen::Vector3f> ray;  // per fused pixel (every stride-th, row-major), F frame, times depth z
   };
   FusedImageParams params_;
   std::vector<SensorRays> sensors_;
