@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "sim/drive_episode.h"
+#include "sim/closed_loop.h"
 #include "sim/eval_detection.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
@@ -278,6 +279,27 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
   return 0;
 }
 
+int cmd_run(const std::string& scenario_path, const std::string& urdf, const std::string& config, const std::string& record,
+            const sim::StructuredLightParams& sensor) {
+  const worlds::Scenario s = worlds::load_scenario(scenario_path);
+  const ChairModel chair = load_chair_model(urdf);
+  sim::EpisodeParams p;
+  p.sensor = sensor;
+  if (!config.empty()) p.stack = load_copilot_config(config);
+  p.record_dir = record;
+  const sim::EpisodeResult r = sim::run_episode(s, chair, p);
+  std::printf("%s: %s (%s)\n", r.scenario.c_str(), sim::name(r.outcome), r.detail.c_str());
+  std::printf("  %.1f s simulated in %.1f s (%.1fx real time); path %.2f m", r.sim_time_s, r.wall_time_s,
+              r.sim_time_s / std::max(r.wall_time_s, 1e-9), r.path_length_m);
+  if (r.offered) std::printf(", door offered at %.2f m", r.detection_distance_m);
+  if (r.time_to_traverse_s >= 0) std::printf(", traversal %.1f s", r.time_to_traverse_s);
+  if (r.min_clearance_m >= 0) std::printf(", min clearance %.1f cm", 100 * r.min_clearance_m);
+  std::printf("\n  time per stage: depth %.2f s, stack %.2f s, physics %.2f s, other %.2f s\n", r.times.depth_s, r.times.stack_s,
+              r.times.physics_s, r.times.other_s);
+  if (!record.empty()) std::printf("  record: %s (trajectory.csv, bus.log, fused_*.png, top_down.png, result.json)\n", record.c_str());
+  return r.outcome == sim::Outcome::kSuccess ? 0 : 3;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -361,8 +383,18 @@ int main(int argc, char** argv) {
   eval->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
   eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
 
+  std::string stack_config;
+  auto* run = app.add_subcommand("run", "one closed-loop episode: the stack drives the simulated chair, a simulated user on the bus");
+  run->add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  run->add_option("--record", record, "keep a replayable record here: trajectory, bus log, depth snapshots, top-down picture");
+  run->add_option("--config", stack_config, "stack parameters (default: the built-in defaults, as config/copilot.yaml)")->check(CLI::ExistingFile);
+  run->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
+  run->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
+  run->footer("Exit status: 0 success, 3 any other outcome, 1 an error.");
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*run) return cmd_run(scenario, urdf, stack_config, record, sensor_params(preset, "", ""));
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);

@@ -1,0 +1,115 @@
+#include "sim/simulated_user.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace copilot::sim {
+
+SimulatedUser::SimulatedUser(const worlds::Scenario& s, double target_y_m, const SimulatedUserParams& params)
+    : user_(s.user), p_(params), target_y_m_(target_y_m), rng_(rng_for(s.seed, "user")) {}
+
+void SimulatedUser::send_input(bus::CanBus& bus, bus::InputId id, bool pressed) {
+  const auto mode = user_.profile == worlds::UserProfile::kHeadArray ? bus::DriveMode::kHeadArray : bus::DriveMode::kJoystick;
+  bus.send(tx_.encode(bus::InputEvent{id, pressed, mode}));
+}
+
+void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus) {
+  while (auto f = bus.receive(0.0)) {
+    bus::ChairMessage m;
+    if (rx_.receive(f->frame, m) != bus::DecodeError::kNone) continue;
+    if (const auto* d = std::get_if<bus::Display>(&m)) display_ = *d;
+  }
+  const bool head_array = user_.profile == worlds::UserProfile::kHeadArray;
+  const double dt = 0.01;
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+
+  // The heading the user steers for wanders slowly (Ornstein-Uhlenbeck, ~2 s correlation).
+  const double sigma = user_.heading_noise_deg * std::numbers::pi / 180.0;
+  heading_offset_rad_ += -heading_offset_rad_ * dt / 2.0 + sigma * std::sqrt(2.0 * dt / 2.0) * gauss(rng_);
+
+  const bool icon = display_.door_icon;
+  const auto state = display_.state;
+  if (icon && first_icon_s_ < 0.0) first_icon_s_ = t;
+  icon_since_s_ = icon ? (icon_since_s_ < 0.0 ? t : icon_since_s_) : -1.0;
+  if (state == bus::ControlState::kTraversing && last_state_ != bus::ControlState::kTraversing) traverse_since_s_ = t;
+  last_state_ = state;
+
+  double jx = 0.0, jy = 0.0;
+  bool want_back = false, want_left = false, want_right = false;
+  const bool aided = state == bus::ControlState::kTraversing || state == bus::ControlState::kDone;
+  if (state == bus::ControlState::kTraversing && user_.profile == worlds::UserProfile::kOverride && user_.override_after_s >= 0.0 &&
+      t - traverse_since_s_ >= user_.override_after_s) {
+    // Grabs the joystick back: steers off to the side.
+    jx = 0.6;
+    jy = 0.3;
+    overrode_ = true;
+  } else if (!aided && !gave_up_ && !overrode_) {
+    if (icon && presses_ < p_.max_presses && t - icon_since_s_ >= user_.reaction_time_s) {
+      // Press the button (or tap the back pad) once per icon.
+      if (head_array) {
+        if (tap_release_s_ < 0.0) {
+          send_input(bus, bus::InputId::kHeadArrayBack, true);
+          pads_[0] = true;
+          tap_release_s_ = t + p_.tap_s;
+        }
+      } else {
+        send_input(bus, bus::InputId::kTraverseButton, true);
+        send_input(bus, bus::InputId::kTraverseButton, false);
+        icon_since_s_ = t + 1.0;  // not again for a second
+      }
+      if (!head_array) {
+        ++presses_;
+        if (first_press_s_ < 0.0) first_press_s_ = t;
+      }
+    } else if (!icon || presses_ >= p_.max_presses) {
+      // Drive towards the opening; stop short of the wall and wait for the icon.
+      const Eigen::Vector2d aim(0.0, target_y_m_);
+      const Eigen::Vector2d to = aim - pose.translation_m;
+      const double desired = std::atan2(to.y(), to.x()) + heading_offset_rad_;
+      const double err = wrap_angle(desired - pose.yaw_rad);
+      const bool arrived = pose.x() > -p_.wait_distance_m;
+      if (arrived || presses_ >= p_.max_presses) {
+        if (waiting_since_s_ < 0.0) waiting_since_s_ = t;
+        if (t - waiting_since_s_ > p_.give_up_s) gave_up_ = true;
+      } else if (t >= hesitate_until_s_) {
+        if (uni(rng_) < user_.hesitation_probability * dt) hesitate_until_s_ = t + 0.3 + 0.7 * uni(rng_);
+        if (head_array) {
+          want_left = err > 0.35;
+          want_right = err < -0.35;
+          want_back = !want_left && !want_right;
+        } else {
+          jx = std::clamp(-p_.turn_gain * err, -0.6, 0.6);
+          jy = std::abs(err) < 0.5 ? p_.cruise_joystick : 0.25;
+        }
+      }
+    }
+  }
+  if (head_array) {
+    // The tap's release, then the pads the user holds.
+    if (tap_release_s_ >= 0.0) {
+      if (t >= tap_release_s_) {
+        send_input(bus, bus::InputId::kHeadArrayBack, false);
+        pads_[0] = false;
+        tap_release_s_ = -1.0;
+        ++presses_;
+        if (first_press_s_ < 0.0) first_press_s_ = t;
+        icon_since_s_ = t + 1.0;
+      }
+      return;
+    }
+    const bool want[3] = {want_back, want_left, want_right};
+    const bus::InputId ids[3] = {bus::InputId::kHeadArrayBack, bus::InputId::kHeadArrayLeft, bus::InputId::kHeadArrayRight};
+    for (int i = 0; i < 3; ++i) {
+      if (want[i] != pads_[i]) {
+        send_input(bus, ids[i], want[i]);
+        pads_[i] = want[i];
+      }
+    }
+    return;
+  }
+  bus.send(tx_.encode(bus::Joystick{static_cast<int>(std::lround(100 * jx)), static_cast<int>(std::lround(100 * jy))}));
+}
+
+}  // namespace copilot::sim

@@ -1,0 +1,68 @@
+#pragma once
+// The simulated chair user, a node on the bus (issue 7). Drives towards the
+// door the way a person would - steering for a heading with a slow random
+// error, slowing to turn, letting go of the joystick now and then - and waits
+// short of the wall for the door icon; presses the CoPilot button a reaction
+// time after the DISPLAY shows it. Profiles: a joystick user; a head-array
+// user (pads held to drive, a tap to start, no proportional input); a user who
+// grabs the joystick back a set time into the traversal.
+
+#include <cstdint>
+
+#include "stack/core/pose.h"
+#include "stack/core/rng.h"
+#include "stack/io/can_bus.h"
+#include "stack/io/chair_protocol.h"
+#include "worlds/scenario.h"
+
+namespace copilot::sim {
+
+struct SimulatedUserParams {
+  double wait_distance_m{1.3};    // the user stops this far in front of the wall (x) if no icon is shown
+  double cruise_joystick{0.55};   // forward deflection while heading right
+  double turn_gain{1.5};          // joystick x per radian of heading error
+  double give_up_s{8.0};          // waiting this long without an icon, the user gives up
+  int max_presses{5};             // after that many stops the user gives up too
+  double tap_s{0.2};              // head array: a tap's press-to-release time
+};
+
+class SimulatedUser {
+ public:
+  // target_y_m: the lateral position of the opening the user heads for (world).
+  SimulatedUser(const worlds::Scenario& s, double target_y_m, const SimulatedUserParams& params = {});
+
+  // One bus period: reads DISPLAY frames, sends JOYSTICK (joystick profiles,
+  // every period) and INPUT_EVENT edges. pose: where the chair really is.
+  void on_bus_tick(double t_s, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus);
+
+  const bus::Display& display() const { return display_; }
+  bool gave_up() const { return gave_up_; }
+  bool overrode() const { return overrode_; }
+  int presses() const { return presses_; }
+  double first_icon_s() const { return first_icon_s_; }  // < 0 if never shown
+  double first_press_s() const { return first_press_s_; }
+
+ private:
+  void send_input(bus::CanBus& bus, bus::InputId id, bool pressed);
+
+  worlds::UserParams user_;
+  SimulatedUserParams p_;
+  double target_y_m_;
+  Rng rng_;
+  bus::FrameEncoder tx_;
+  bus::FrameReceiver rx_;
+  bus::Display display_{};
+  double heading_offset_rad_{0.0};
+  double hesitate_until_s_{-1.0};
+  double icon_since_s_{-1.0};
+  double waiting_since_s_{-1.0};
+  double traverse_since_s_{-1.0};
+  double tap_release_s_{-1.0};
+  double first_icon_s_{-1.0}, first_press_s_{-1.0};
+  int presses_{0};
+  bool gave_up_{false}, overrode_{false};
+  bool pads_[3]{false, false, false};  // back, left, right as sent
+  bus::ControlState last_state_{bus::ControlState::kManual};
+};
+
+}  // namespace copilot::sim
