@@ -1,4 +1,10 @@
-# bench/: micro-benchmarks (Google Benchmark) and whole-run benches; results in RESULTS.md.
+# bench/: the regression runner (copilot-bench), micro-benchmarks (Google Benchmark) and
+# whole-run benches; results in RESULTS.md.
+find_package(nlohmann_json 3.10 REQUIRED)
+copilot_library(copilot_regression SOURCES regression.cpp report.cpp DEPS copilot_sim nlohmann_json::nlohmann_json)
+copilot_executable(copilot-bench SOURCES copilot_bench_main.cpp DEPS copilot_regression CLI11::CLI11)
+target_compile_definitions(copilot-bench PRIVATE COPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(NOT COPILOT_BUILD_BENCH)
   return()
 endif()

@@ -284,6 +284,9 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
       ever_traversing = true;
       if (st.path) {
         const Eigen::Vector2d c_world = T_world_odom * st.path->centre_m;
+        r.door_x_m = c_world.x();
+        r.door_y_m = c_world.y();
+        r.door_width_m = st.path->width_m;
         if (!r.passable || (c_world - true_centre).norm() > params.match_m) {
           r.outcome = Outcome::kWrongOpening;
           char buf[160];
@@ -392,12 +395,12 @@ std::string to_json(const EpisodeResult& r) {
                 "{\"scenario\":%s,\"seed\":%llu,\"passable\":%s,\"clear_width_m\":%.4f,\"start_x_m\":%.3f,\"start_y_m\":%.3f,"
                 "\"start_yaw_deg\":%.1f,\"user\":%s,\"outcome\":\"%s\",\"detail\":%s,\"sim_time_s\":%.3f,\"wall_time_s\":%.3f,"
                 "\"offered\":%s,\"detection_distance_m\":%.3f,\"time_to_traverse_s\":%.3f,\"path_length_m\":%.3f,"
-                "\"min_clearance_m\":%.4f,\"peak_lateral_acc_mps2\":%.3f,\"contacts\":%d,\"pedestrian_contact\":%s,"
+                "\"min_clearance_m\":%.4f,\"door_x_m\":%.3f,\"door_y_m\":%.3f,\"door_width_m\":%.3f,\"peak_lateral_acc_mps2\":%.3f,\"contacts\":%d,\"pedestrian_contact\":%s,"
                 "\"times\":{\"depth_s\":%.3f,\"stack_s\":%.3f,\"physics_s\":%.3f,\"other_s\":%.3f}}",
                 json_string(r.scenario).c_str(), static_cast<unsigned long long>(r.seed), r.passable ? "true" : "false",
                 r.clear_width_m, r.start_x_m, r.start_y_m, r.start_yaw_deg, json_string(r.user_profile).c_str(), name(r.outcome),
                 json_string(r.detail).c_str(), r.sim_time_s, r.wall_time_s, r.offered ? "true" : "false", r.detection_distance_m,
-                r.time_to_traverse_s, r.path_length_m, r.min_clearance_m, r.peak_lateral_acc_mps2, r.contacts,
+                r.time_to_traverse_s, r.path_length_m, r.min_clearance_m, r.door_x_m, r.door_y_m, r.door_width_m, r.peak_lateral_acc_mps2, r.contacts,
                 r.pedestrian_contact ? "true" : "false", r.times.depth_s, r.times.stack_s, r.times.physics_s, r.times.other_s);
   return buf;
 }

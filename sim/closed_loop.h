@@ -75,6 +75,7 @@ struct EpisodeResult {
   double path_length_m{0.0};
   double min_clearance_m{-1.0};    // footprint to the frame while in the opening (< 0: never in it)
   double peak_lateral_acc_mps2{0.0};
+  double door_x_m{0.0}, door_y_m{0.0}, door_width_m{0.0};  // the stack's door (world) when the traversal started
   int contacts{0};
   bool pedestrian_contact{false};
   StageTimes times;

@@ -293,6 +293,7 @@ int cmd_run(const std::string& scenario_path, const std::string& urdf, const std
               r.sim_time_s / std::max(r.wall_time_s, 1e-9), r.path_length_m);
   if (r.offered) std::printf(", door offered at %.2f m", r.detection_distance_m);
   if (r.time_to_traverse_s >= 0) std::printf(", traversal %.1f s", r.time_to_traverse_s);
+  if (r.door_width_m > 0) std::printf(", door seen at (%.2f, %.2f) %.2f m wide", r.door_x_m, r.door_y_m, r.door_width_m);
   if (r.min_clearance_m >= 0) std::printf(", min clearance %.1f cm", 100 * r.min_clearance_m);
   std::printf("\n  time per stage: depth %.2f s, stack %.2f s, physics %.2f s, other %.2f s\n", r.times.depth_s, r.times.stack_s,
               r.times.physics_s, r.times.other_s);
