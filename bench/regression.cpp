@@ -242,6 +242,7 @@ std::string clock_text(double s) {
     const auto profile = worlds::profile_from_name(o.profile);
     sim::EpisodeParams params;
     params.sensor = sim::structured_light_preset(o.preset);
+    if (o.fast_depth) params.sensor.resolution_scale = 0.5;
     if (!o.sensor.empty()) {
       std::string yaml = "preset: " + o.preset + "\n";
       for (const auto& [k, v] : o.sensor) yaml += k + ": " + v + "\n";
@@ -396,6 +397,7 @@ Summary run_regression(const RunOptions& o, const ChairModel& chair) {
   sj["count"] = o.count;
   sj["seed"] = o.seed;
   sj["preset"] = o.preset;
+  sj["fast_depth"] = o.fast_depth;
   sj["shard"] = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   nlohmann::json f;
   for (const auto& [k, v] : o.faults) f[k] = v;

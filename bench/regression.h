@@ -32,6 +32,7 @@ struct RunOptions {
   KeyValues faults;            // scenario fault overrides: depth_drop, depth_latency_s, can_drop, can_latency_s, ...
   KeyValues sensor;            // structured-light model overrides (StructuredLightParams keys)
   std::string preset{"carmine-1.09"};
+  bool fast_depth{false};      // sensor model at half resolution, replicated (resolution_scale 0.5)
   std::string stack_config;    // YAML for the stack (empty: defaults)
   bool record_failures{true};
   bool progress{true};

@@ -175,6 +175,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
 
   std::deque<PendingFrame> pending;
   std::vector<DepthImage> delivered(sensors.size());
+  std::vector<DepthImage> spare;  // recycled frame buffers: no 600 kB allocation per frame
   std::uint64_t frame_index = 0;
   const AxisBox2 opening = g.clear_opening.empty() ? AxisBox2{} : g.clear_opening.bounds();
   const double far_face = s.has_wall() ? s.wall.thickness_m : 0.0;
@@ -218,6 +219,10 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
         PendingFrame f;
         f.deliver_s = t + s.faults.depth_latency_s;
         f.sensor = k;
+        if (!spare.empty()) {
+          f.image = std::move(spare.back());
+          spare.pop_back();
+        }
         sensors[k]->capture(T, t, frame_index, f.image);
         pending.push_back(std::move(f));
       }
@@ -241,6 +246,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     std::vector<const DepthImage*> ptrs(sensors.size(), nullptr);
     while (!pending.empty() && pending.front().deliver_s <= t + 1e-9) {
       PendingFrame& f = pending.front();
+      spare.push_back(std::move(delivered[f.sensor]));
       delivered[f.sensor] = std::move(f.image);
       ptrs[f.sensor] = &delivered[f.sensor];
       pending.pop_front();

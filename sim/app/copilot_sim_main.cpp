@@ -390,12 +390,18 @@ int main(int argc, char** argv) {
   run->add_option("--record", record, "keep a replayable record here: trajectory, bus log, depth snapshots, top-down picture");
   run->add_option("--config", stack_config, "stack parameters (default: the built-in defaults, as config/copilot.yaml)")->check(CLI::ExistingFile);
   run->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
+  bool fast_depth = false;
+  run->add_flag("--fast-depth", fast_depth, "render and model depth at half resolution, replicated to VGA (the stack fuses every 2nd pixel)");
   run->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
   run->footer("Exit status: 0 success, 3 any other outcome, 1 an error.");
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return cmd_run(scenario, urdf, stack_config, record, sensor_params(preset, "", ""));
+    if (*run) {
+      sim::StructuredLightParams sp = sensor_params(preset, "", "");
+      if (fast_depth) sp.resolution_scale = 0.5;
+      return cmd_run(scenario, urdf, stack_config, record, sp);
+    }
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);

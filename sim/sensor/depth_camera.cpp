@@ -3,14 +3,35 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace copilot::sim {
 
+namespace {
+
+// The mount's intrinsics at `scale` of its resolution (pixel centres kept where they were).
+DepthIntrinsics scaled(const DepthIntrinsics& in, double scale) {
+  if (scale == 1.0) return in;
+  DepthIntrinsics s = in;
+  s.width_px = static_cast<int>(in.width_px * scale);
+  s.height_px = static_cast<int>(in.height_px * scale);
+  s.fx_px = in.fx_px * scale;
+  s.fy_px = in.fy_px * scale;
+  s.cx_px = (in.cx_px + 0.5) * scale - 0.5;
+  s.cy_px = (in.cy_px + 0.5) * scale - 0.5;
+  return s;
+}
+
+}  // namespace
+
 SimulatedDepthSensor::SimulatedDepthSensor(DepthRenderer& renderer, const SensorMount& mount,
                                            const StructuredLightParams& params, std::uint64_t seed)
-    : renderer_(renderer), mount_(mount), model_(mount.intrinsics, params, seed, mount.link) {}
+    : renderer_(renderer),
+      mount_(mount),
+      render_intrinsics_(scaled(mount.intrinsics, params.resolution_scale)),
+      model_(render_intrinsics_, params, seed, mount.link) {}
 
 void SimulatedDepthSensor::capture(const Transform3<frame::World, frame::Vehicle>& T_world_vehicle, double t_s,
                                    std::uint64_t frame_index, DepthImage& out) {
@@ -22,9 +43,29 @@ void SimulatedDepthSensor::capture_at(const Transform3<frame::World, frame::Sens
                                       std::uint64_t frame_index, DepthImage& out) {
   renderer_.set_time(t_s);
   const bool projector = model_.params().shadows;
-  renderer_.render(T_world_sensor, mount_.intrinsics, Eigen::Vector3d(model_.params().projector_baseline_m, 0.0, 0.0),
+  renderer_.render(T_world_sensor, render_intrinsics_, Eigen::Vector3d(model_.params().projector_baseline_m, 0.0, 0.0),
                    projector, view_);
-  model_.apply(view_, frame_index, t_s, out);
+  if (render_intrinsics_.width_px == mount_.intrinsics.width_px) {
+    model_.apply(view_, frame_index, t_s, out);
+    return;
+  }
+  // Fast mode: replicate each modelled pixel over the 2 x 2 native pixels it stands for.
+  model_.apply(view_, frame_index, t_s, scaled_);
+  const int W = mount_.intrinsics.width_px, H = mount_.intrinsics.height_px, w = scaled_.width, h = scaled_.height;
+  out.width = W;
+  out.height = H;
+  out.stamp_s = scaled_.stamp_s;
+  out.mm.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
+  const auto uW = static_cast<std::size_t>(W);
+  for (int v = 0; v < H; ++v) {
+    std::uint16_t* dst = &out.mm[static_cast<std::size_t>(v) * uW];
+    if (v % 2 == 1 && v / 2 < h) {  // the odd row repeats the even one above it
+      std::copy(dst - uW, dst, dst);
+      continue;
+    }
+    const std::uint16_t* src = &scaled_.mm[static_cast<std::size_t>(std::min(h - 1, v / 2) * w)];
+    for (int u = 0; u < W; ++u) dst[u] = src[std::min(w - 1, u / 2)];
+  }
 }
 
 const SensorMount& find_sensor(const ChairModel& chair, const std::string& name) {

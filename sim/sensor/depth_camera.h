@@ -33,8 +33,10 @@ class SimulatedDepthSensor {
  private:
   DepthRenderer& renderer_;
   SensorMount mount_;
+  DepthIntrinsics render_intrinsics_;  // the mount's, or scaled down in fast mode
   StructuredLightSensor model_;
   RenderedView view_;
+  DepthImage scaled_;                  // fast mode: the frame before replication to native size
 };
 
 // The sensor on `chair` whose link is `name`, or whose link starts with it ("left").

@@ -149,6 +149,8 @@ void load(ParamReader& r, StructuredLightParams& p) {
   r.field("base_dropout", p.base_dropout);
   r.field("dropout_scale", p.dropout_scale);
   r.field("projector_baseline_m", p.projector_baseline_m);
+  r.field("resolution_scale", p.resolution_scale);
+  r.ensure(p.resolution_scale == 1.0 || p.resolution_scale == 0.5, "resolution_scale", "must be 1 (native) or 0.5 (fast)");
   r.ensure(p.noise_k >= 0.0 && p.noise_scale >= 0.0, "noise_k", "noise_k and noise_scale must be >= 0");
   r.ensure(p.noise_correlation >= 0.0 && p.noise_correlation <= 1.0, "noise_correlation", "must be in [0, 1]");
   r.ensure(p.correlation_length_px >= 1.0, "correlation_length_px", "must be >= 1");
@@ -220,7 +222,7 @@ StructuredLightSensor::StructuredLightSensor(const DepthIntrinsics& intr, const 
   }
 
   // Depth of each quantised disparity level, up to well past the nearest return.
-  const double fb = intr.fx_px * p.projector_baseline_m;
+  const double fb = intr.fx_px / p.resolution_scale * p.projector_baseline_m;  // native pixels
   const auto levels = static_cast<std::size_t>(p.subpixel_steps * fb / 0.05) + 2;
   t.level_mm.resize(levels);
   t.level_mm[0] = 0;  // zero disparity: infinitely far, no return
@@ -229,7 +231,7 @@ StructuredLightSensor::StructuredLightSensor(const DepthIntrinsics& intr, const 
     t.level_mm[k] = mm >= 65535.0 ? 0 : static_cast<std::uint16_t>(mm);
   }
 
-  const double L = p.correlation_length_px;
+  const double L = std::max(1.0, p.correlation_length_px * p.resolution_scale);
   t.grid_w = static_cast<int>(std::ceil(w / L)) + 2;
   t.grid_h = static_cast<int>(std::ceil(h / L)) + 2;
   t.grid.resize(static_cast<std::size_t>(t.grid_w) * static_cast<std::size_t>(t.grid_h));
@@ -297,7 +299,7 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   out.mm.assign(pixels, 0);
 
   const std::uint64_t key = stream_key(seed_, name_ + "/frame/" + std::to_string(frame_index));
-  const double fb = intr_.fx_px * p.projector_baseline_m;
+  const double fb = intr_.fx_px / p.resolution_scale * p.projector_baseline_m;  // native pixels
   const double step = 1.0 / p.subpixel_steps;
   // Gaussian disparity noise whose total, with quantisation, gives sigma_z = k z^2.
   const double sigma_total_px = p.noise ? p.noise_k * p.noise_scale * fb : 0.0;

@@ -74,6 +74,11 @@ struct StructuredLightParams {
   double base_dropout{0.08};         // holes inside surfaces (real frames: 7-12 %)
   double dropout_scale{1.0};         // scales every dropout probability
   double projector_baseline_m{0.075};
+  // Fast mode: the image is rendered and modelled at this fraction of the sensor's native
+  // resolution (0.5: QVGA for a VGA unit) and replicated up to it; disparity steps, noise and
+  // correlation stay in native pixels, so the model is the same where the stack samples it
+  // (it fuses every 2nd pixel). 1 = native, the reference.
+  double resolution_scale{1.0};
 };
 
 // The named preset; throws std::invalid_argument naming it if unknown.

@@ -1,6 +1,7 @@
 #include "stack/app/obstacle_scan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "stack/core/yaml_params.h"
@@ -22,31 +23,33 @@ void load(ParamReader& r, ObstacleScanParams& p) {
 void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanParams& p, ObstacleScan& out) {
   out.origin_m = d.origin_vehicle_m.head<2>();
   out.rays.clear();
-  std::vector<float> band;
-  band.reserve(static_cast<std::size_t>(d.height));
+  // Per column, in-band returns counted in bins of depth_window_m; the nearest pair of
+  // neighbouring bins holding min_pixels of them is the obstacle (O(n), no sort).
+  const double bin = p.depth_window_m;
+  const int bins = static_cast<int>(std::ceil(p.max_range_m / bin)) + 2;
+  std::vector<int> count(static_cast<std::size_t>(bins));
+  std::vector<float> nearest(static_cast<std::size_t>(bins));
   for (int u = 0; u < d.width; u += p.column_step) {
-    band.clear();
+    std::fill(count.begin(), count.end(), 0);
     float farthest = 0.0f;
     for (int v = 0; v < d.height; ++v) {
       const float x = d.at(u, v);
       if (x <= 0.0f || x > p.max_range_m) continue;
       farthest = std::max(farthest, x);
       const double h = d.z_at(v, x) - floor_z_F;
-      if (h >= p.min_height_m && h <= p.max_height_m) band.push_back(x);
+      if (h < p.min_height_m || h > p.max_height_m) continue;
+      const auto b = static_cast<std::size_t>(x / bin);
+      if (count[b]++ == 0 || x < nearest[b]) nearest[b] = x;
     }
     ScanRay ray;
     bool have = false;
-    if (static_cast<int>(band.size()) >= p.min_pixels) {
-      std::sort(band.begin(), band.end());
-      // The nearest depth with min_pixels returns inside the window.
-      for (std::size_t i = 0; i + static_cast<std::size_t>(p.min_pixels) <= band.size(); ++i) {
-        if (band[i + static_cast<std::size_t>(p.min_pixels) - 1] - band[i] <= p.depth_window_m) {
-          const double x = band[i];
-          ray.end_m = out.origin_m + Eigen::Vector2d(x, d.y_at(u, x));
-          ray.hit = true;
-          have = true;
-          break;
-        }
+    for (std::size_t b = 0; b + 1 < count.size(); ++b) {
+      if (count[b] + count[b + 1] >= p.min_pixels && count[b] > 0) {
+        const double x = nearest[b];
+        ray.end_m = out.origin_m + Eigen::Vector2d(x, d.y_at(u, x));
+        ray.hit = true;
+        have = true;
+        break;
       }
     }
     if (!have && farthest > 0.0f) {
