@@ -20,6 +20,7 @@
 #include "sim/sensor/depth_camera.h"
 #include "sim/sim_clock.h"
 #include "sim/top_down_view.h"
+#include "stack/io/bridge.h"
 #include "stack/io/candump_log.h"
 #include "stack/io/loopback_bus.h"
 #include "worlds/world_geometry.h"
@@ -80,26 +81,28 @@ void write_fused_snapshot(const Copilot& stack, const std::string& path) {
 
 // Top-down picture: the world, the driven path, the costmap's occupied cells, the final footprint.
 void write_top_down(const worlds::Scenario& s, const worlds::WorldGeometry& g, const ChairModel& chair,
-                    const std::vector<EpisodeSample>& traj, const Copilot& stack,
+                    const std::vector<EpisodeSample>& traj, const Copilot* stack,
                     const Transform2<frame::World, frame::Odom>& T_world_odom, const EpisodeResult& r,
                     const std::string& path) {
   TopDownView view(TopDownView::region_for(s, g), 120.0);
   view.draw_world(s, g);
-  const RollingCostmap& map = stack.costmap();
-  const double res = map.params().resolution_m;
-  for (int iy = 0; iy < map.cells(); ++iy) {
-    for (int ix = 0; ix < map.cells(); ++ix) {
-      if (map.cell_state(ix, iy) != CellState::kOccupied) continue;
-      const Eigen::Vector2d c = map.origin_m() + res * Eigen::Vector2d(ix + 0.5, iy + 0.5);
-      const Eigen::Vector2d w = T_world_odom * c;
-      view.draw_polygon(Polygon2::rectangle(w - Eigen::Vector2d::Constant(0.5 * res), w + Eigen::Vector2d::Constant(0.5 * res)),
-                        {200, 40, 200}, {200, 40, 200}, 0.6);
+  if (stack) {  // the costmap (in-process only: a bridged stack keeps its map to itself)
+    const RollingCostmap& map = stack->costmap();
+    const double res = map.params().resolution_m;
+    for (int iy = 0; iy < map.cells(); ++iy) {
+      for (int ix = 0; ix < map.cells(); ++ix) {
+        if (map.cell_state(ix, iy) != CellState::kOccupied) continue;
+        const Eigen::Vector2d c = map.origin_m() + res * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+        const Eigen::Vector2d w = T_world_odom * c;
+        view.draw_polygon(Polygon2::rectangle(w - Eigen::Vector2d::Constant(0.5 * res), w + Eigen::Vector2d::Constant(0.5 * res)),
+                          {200, 40, 200}, {200, 40, 200}, 0.6);
+      }
     }
   }
   std::vector<Eigen::Vector2d> driven;
   for (const auto& p : traj) driven.emplace_back(p.x_m, p.y_m);
   view.draw_path(driven, {20, 120, 220}, 2);
-  if (const auto& path_odom = stack.status().path) {
+  if (const auto* path_odom = stack && stack->status().path ? &*stack->status().path : nullptr) {
     std::vector<Eigen::Vector2d> planned;
     for (const auto& p : path_odom->points) planned.push_back(T_world_odom * p);
     view.draw_path(planned, {40, 180, 40}, 1);
@@ -159,7 +162,14 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   }
 
   MotorControllerNode controller(*motor_bus, chair.encoder_ticks_per_rev, params.controller);
-  Copilot stack(chair, params.stack);
+  // The stack: in this process, or a `copilot` process over the bridge (same frames in, same frames out).
+  std::optional<Copilot> local;
+  std::optional<bus::BridgeSocket> remote;
+  if (params.bridge_socket.empty()) {
+    local.emplace(chair, params.stack);
+  } else {
+    remote.emplace(bus::BridgeSocket::serve(params.bridge_socket, params.bridge_timeout_s));
+  }
   const Eigen::Vector2d true_centre =
       g.clear_opening.empty() ? Eigen::Vector2d(0.0, 0.0) : Eigen::Vector2d(0.0, g.clear_opening.centroid_m().y());
   SimulatedUser user(s, true_centre.y(), params.user);
@@ -254,7 +264,24 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     r.times.other_s += seconds(Clock::now() - t_other);
 
     const auto t_stack = Clock::now();
-    const std::vector<can_frame> tx = stack.step(t, ptrs, rx);
+    std::vector<can_frame> tx;
+    bus::BridgeTelemetry st;
+    if (local) {
+      tx = local->step(t, ptrs, rx);
+      st = local->telemetry();
+    } else {
+      bus::BridgeTick tick;
+      tick.t_s = t;
+      tick.rx = rx;
+      for (std::size_t k = 0; k < ptrs.size(); ++k) {
+        if (ptrs[k]) tick.depth.emplace_back(static_cast<std::uint32_t>(k), *ptrs[k]);
+      }
+      remote->send(tick);
+      bus::BridgeReply reply;
+      if (!remote->receive(reply)) throw std::runtime_error("bridge://" + params.bridge_socket + ": copilot closed the bridge");
+      tx = std::move(reply.tx);
+      st = reply.telemetry;
+    }
     r.times.stack_s += seconds(Clock::now() - t_stack);
     const auto t_after = Clock::now();
     for (const auto& f : tx) stack_bus->send(f);
@@ -263,17 +290,16 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     }
 
     // Bookkeeping and the episode's outcome.
-    const auto& st = stack.status();
-    state = st.control.state;
-    reason = st.control.reason;
+    state = static_cast<AidState>(st.state);
+    reason = static_cast<StopCause>(st.reason);
     EpisodeSample sample{t, pose.x(), pose.y(), pose.yaw_rad, physics.forward_speed_mps(), physics.yaw_rate_radps(),
-                         static_cast<std::uint8_t>(state), st.control.door_icon};
+                         static_cast<std::uint8_t>(state), st.door_icon};
     r.peak_lateral_acc_mps2 = std::max(r.peak_lateral_acc_mps2, std::abs(sample.speed_mps * sample.yaw_rate_rps));
     r.path_length_m += (pose.translation_m - last_xy).norm();
     if ((pose.translation_m - last_xy).norm() > 0.0005) last_progress_s = t;
     last_xy = pose.translation_m;
     r.trajectory.push_back(sample);
-    if (st.control.door_icon && !r.offered) {
+    if (st.door_icon && !r.offered) {
       r.offered = true;
       r.detection_distance_m = (true_centre - pose.translation_m).norm();
     }
@@ -288,11 +314,11 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     }
     if (state == AidState::kTraversing && !ever_traversing) {
       ever_traversing = true;
-      if (st.path) {
-        const Eigen::Vector2d c_world = T_world_odom * st.path->centre_m;
+      if (st.has_path) {
+        const Eigen::Vector2d c_world = T_world_odom * Eigen::Vector2d(st.door_x_odom_m, st.door_y_odom_m);
         r.door_x_m = c_world.x();
         r.door_y_m = c_world.y();
-        r.door_width_m = st.path->width_m;
+        r.door_width_m = st.door_width_m;
         if (!r.passable || (c_world - true_centre).norm() > params.match_m) {
           r.outcome = Outcome::kWrongOpening;
           char buf[160];
@@ -351,13 +377,19 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
       r.detail = std::string("stopped for 10 s: ") + name(reason);
       done = true;
     }
-    if (record && t >= next_snapshot_s && st.frames_fused > 0) {
+    if (record && local && t >= next_snapshot_s && st.frames_fused > 0) {
       char file[64];
       std::snprintf(file, sizeof file, "/fused_%03d.png", snapshot++);
-      write_fused_snapshot(stack, params.record_dir + file);
+      write_fused_snapshot(*local, params.record_dir + file);
       next_snapshot_s = t + 1.0;
     }
     r.times.other_s += seconds(Clock::now() - t_after);
+  }
+  if (remote) {
+    bus::BridgeTick bye;
+    bye.t_s = clock.now_s();
+    bye.done = true;
+    remote->send(bye);
   }
   r.sim_time_s = clock.now_s();
   if (!done) {
@@ -376,7 +408,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   if (record) {
     std::ofstream csv(params.record_dir + "/trajectory.csv");
     write_trajectory_csv(csv, r.trajectory);
-    write_top_down(s, g, chair, r.trajectory, stack, T_world_odom, r, params.record_dir + "/top_down.png");
+    write_top_down(s, g, chair, r.trajectory, local ? &*local : nullptr, T_world_odom, r, params.record_dir + "/top_down.png");
     std::ofstream(params.record_dir + "/result.json") << to_json(r) << '\n';
     std::ofstream(params.record_dir + "/scenario.yaml") << worlds::to_yaml(s);
   }

@@ -41,6 +41,8 @@ struct EpisodeParams {
   SimulatedUserParams user;
   double match_m{0.3};          // a traversed door this close to the true opening's centre is the right one
   std::string record_dir;       // non-empty: keep a replayable record there (see write_record)
+  std::string bridge_socket;    // non-empty: the stack runs in a `copilot` process connected at this UNIX socket
+  double bridge_timeout_s{30.0};  // how long to wait for it to connect
 };
 
 struct EpisodeSample {

@@ -280,14 +280,20 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& urdf, const std::string& config, const std::string& record,
-            const sim::StructuredLightParams& sensor) {
+            const sim::StructuredLightParams& sensor, const std::string& bridge, const std::string& trajectory_out) {
   const worlds::Scenario s = worlds::load_scenario(scenario_path);
   const ChairModel chair = load_chair_model(urdf);
   sim::EpisodeParams p;
   p.sensor = sensor;
   if (!config.empty()) p.stack = load_copilot_config(config);
   p.record_dir = record;
+  p.bridge_socket = bridge;
+  if (!bridge.empty()) std::printf("waiting for copilot at bridge://%s ...\n", bridge.c_str()), std::fflush(stdout);
   const sim::EpisodeResult r = sim::run_episode(s, chair, p);
+  if (!trajectory_out.empty()) {
+    std::ofstream out = open_out(trajectory_out);
+    sim::write_trajectory_csv(out, r.trajectory);
+  }
   std::printf("%s: %s (%s)\n", r.scenario.c_str(), sim::name(r.outcome), r.detail.c_str());
   std::printf("  %.1f s simulated in %.1f s (%.1fx real time); path %.2f m", r.sim_time_s, r.wall_time_s,
               r.sim_time_s / std::max(r.wall_time_s, 1e-9), r.path_length_m);
@@ -391,6 +397,9 @@ int main(int argc, char** argv) {
   run->add_option("--config", stack_config, "stack parameters (default: the built-in defaults, as config/copilot.yaml)")->check(CLI::ExistingFile);
   run->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
   bool fast_depth = false;
+  std::string bridge, trajectory_out;
+  run->add_option("--bridge", bridge, "run the stack out of process: wait for `copilot --depth bridge://SOCKET --depth bridge://SOCKET --can bridge://SOCKET`");
+  run->add_option("--trajectory", trajectory_out, "write the ground-truth trajectory CSV here");
   run->add_flag("--fast-depth", fast_depth, "render and model depth at half resolution, replicated to VGA (the stack fuses every 2nd pixel)");
   run->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
   run->footer("Exit status: 0 success, 3 any other outcome, 1 an error.");
@@ -400,7 +409,7 @@ int main(int argc, char** argv) {
     if (*run) {
       sim::StructuredLightParams sp = sensor_params(preset, "", "");
       if (fast_depth) sp.resolution_scale = 0.5;
-      return cmd_run(scenario, urdf, stack_config, record, sp);
+      return cmd_run(scenario, urdf, stack_config, record, sp, bridge, trajectory_out);
     }
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);

@@ -261,6 +261,21 @@ std::vector<can_frame> Copilot::step(double t_s, const std::vector<const DepthIm
   return tx;
 }
 
+bus::BridgeTelemetry Copilot::telemetry() const {
+  bus::BridgeTelemetry t;
+  t.state = static_cast<std::uint8_t>(status_.control.state);
+  t.reason = static_cast<std::uint8_t>(status_.control.reason);
+  t.door_icon = status_.control.door_icon;
+  t.has_path = status_.path.has_value();
+  if (status_.path) {
+    t.door_x_odom_m = status_.path->centre_m.x();
+    t.door_y_odom_m = status_.path->centre_m.y();
+    t.door_width_m = status_.path->width_m;
+  }
+  t.frames_fused = status_.frames_fused;
+  return t;
+}
+
 std::vector<can_frame> Copilot::stop_frames() {
   std::vector<can_frame> tx;
   tx.push_back(encoder_.encode(bus::MotorDemand{0.0, 0.0, false}));

@@ -17,6 +17,7 @@
 #include "stack/control/shared_control.h"
 #include "stack/control/velocity_pid.h"
 #include "stack/core/chair_model.h"
+#include "stack/io/bridge.h"
 #include "stack/io/can_bus.h"
 #include "stack/io/chair_protocol.h"
 #include "stack/mapping/costmap.h"
@@ -87,6 +88,8 @@ class Copilot {
   const FusedDepth& fused() const { return fused_; }
   const ChairModel& chair() const { return chair_; }
   const CopilotConfig& config() const { return config_; }
+  // State, door icon and the committed door for the simulator's bookkeeping (the bridge's telemetry).
+  bus::BridgeTelemetry telemetry() const;
   // The frames this step sends when the process stops: zero demand, drive released.
   std::vector<can_frame> stop_frames();
 

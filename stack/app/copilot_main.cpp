@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 
 #include "stack/app/copilot.h"
+#include "stack/io/bridge.h"
 #include "stack/io/can_uri.h"
 #include "stack/io/candump_log.h"
 #include "stack/io/depth_source.h"
@@ -38,9 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--urdf", urdf, "chair model (footprint, wheels, sensor mounts)")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--config", config_path, "stack parameters (YAML, every key checked)")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--depth", depth_uris,
-                 "one per sensor, in the URDF's sensor order: png://DIR, openni2://[DEVICE], oni://FILE")
+                 "one per sensor, in the URDF's sensor order: png://DIR, openni2://[DEVICE], oni://FILE, bridge://SOCKET (copilot-sim run --bridge)")
       ->required();
-  app.add_option("--can", can_uri, "the chair bus: socketcan://IFACE or candump://FILE (replay)")->required();
+  app.add_option("--can", can_uri, "the chair bus: socketcan://IFACE, candump://FILE (replay) or bridge://SOCKET (with the simulator, lockstep)")->required();
   app.add_option("--log-can", log_can, "write every frame sent and received in candump -L format");
   app.add_option("--lut", lut_paths, "per-sensor depth LUT (copilot-calibrate intrinsic), in sensor order");
   app.add_option("--duration", duration_s, "stop after this many seconds (0: run until SIGINT/SIGTERM or the recordings end)")
@@ -64,12 +66,54 @@ int main(int argc, char** argv) {
     }
     std::vector<std::optional<DepthLut>> luts(chair.sensors.size());
     for (std::size_t k = 0; k < lut_paths.size(); ++k) luts[k] = load_depth_lut(lut_paths[k]);
-    std::vector<std::unique_ptr<DepthSource>> sources;
-    for (const auto& uri : depth_uris) {
-      if (uri.rfind("bridge://", 0) == 0) throw std::runtime_error("--depth '" + uri + "': bridge:// is served by copilot-sim's two-process mode, not built yet");
-      sources.push_back(open_depth_source(uri));
+    // Lockstep with the simulator: every URI names the same bridge socket.
+    const auto bridged = [](const std::string& u) { return u.rfind("bridge://", 0) == 0; };
+    if (bridged(can_uri) || std::any_of(depth_uris.begin(), depth_uris.end(), bridged)) {
+      for (const auto& u : depth_uris) {
+        if (u != can_uri) {
+          throw std::runtime_error("--depth '" + u + "' / --can '" + can_uri +
+                                   "': the bridge carries depth and CAN together; give the same bridge://SOCKET to all");
+        }
+      }
+      bus::BridgeSocket bridge = bus::BridgeSocket::connect(can_uri.substr(9), 10.0);
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      Copilot stack(chair, config, std::move(luts));
+      std::printf("copilot: %s, lockstep over %s\n", chair.name.c_str(), can_uri.c_str());
+      std::fflush(stdout);
+      std::optional<bus::CandumpWriter> bridge_log;
+      if (!log_can.empty()) {
+        log_file.open(log_can);
+        if (!log_file) throw std::runtime_error("--log-can " + log_can + ": cannot write");
+        bridge_log.emplace(log_file);
+      }
+      bus::BridgeTick tick;
+      std::vector<DepthImage> frames(chair.sensors.size());
+      std::uint64_t ticks = 0;
+      while (!g_stop && bridge.receive(tick) && !tick.done) {
+        std::vector<const DepthImage*> ptrs(chair.sensors.size(), nullptr);
+        for (auto& [k, img] : tick.depth) {
+          if (k < frames.size()) {
+            frames[k] = std::move(img);
+            ptrs[k] = &frames[k];
+          }
+        }
+        bus::BridgeReply reply;
+        reply.tx = stack.step(tick.t_s, ptrs, tick.rx);
+        reply.telemetry = stack.telemetry();
+        if (bridge_log) {
+          for (const auto& f : tick.rx) bridge_log->write(f.t_s, f.frame);
+          for (const auto& f : reply.tx) bridge_log->write(tick.t_s, f);
+        }
+        bridge.send(reply);
+        ++ticks;
+      }
+      std::printf("copilot: the simulator ended the session after %llu ticks (%llu frames fused)\n",
+                  static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(stack.status().frames_fused));
+      return 0;
     }
-    if (can_uri.rfind("bridge://", 0) == 0) throw std::runtime_error("--can '" + can_uri + "': bridge:// is served by copilot-sim's two-process mode, not built yet");
+    std::vector<std::unique_ptr<DepthSource>> sources;
+    for (const auto& uri : depth_uris) sources.push_back(open_depth_source(uri));
     raw_bus = bus::open_can_bus(can_uri);
     bus = raw_bus.get();
     if (!log_can.empty()) {
