@@ -46,6 +46,8 @@ copilot_test(sim/motor_controller_test.cpp DEPS copilot_sim)
 copilot_test(sim/demand_script_test.cpp DEPS copilot_sim)
 copilot_test(sim/drive_episode_test.cpp DEPS copilot_sim)
 copilot_test(sim/depth_sensor_test.cpp DEPS copilot_sim)
+copilot_test(sim/closed_loop_test.cpp DEPS copilot_sim)
+add_dependencies(closed_loop_test copilot)
 
 # The executables' edges: bad input gives a named error and a non-zero exit.
 add_subdirectory(cli)

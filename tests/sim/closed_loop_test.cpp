@@ -1,0 +1,152 @@
+// The closed loop: the unchanged stack drives the simulated chair. A few doors
+// of each profile, the user profiles, determinism, and the two-process parity
+// (the `copilot` executable over the bridge gives the same episode).
+#include "sim/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "worlds/generator.h"
+
+namespace copilot::sim {
+namespace {
+
+const ChairModel& chair() {
+  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
+  return m;
+}
+
+EpisodeParams fast() {
+  EpisodeParams p;
+  p.sensor.resolution_scale = 0.5;  // half-resolution depth: the same model where the stack samples it
+  return p;
+}
+
+worlds::Scenario doorway(double width_m, double x, double y, double yaw_deg) {
+  worlds::Scenario s;
+  s.name = "test_door";
+  s.seed = 21;
+  s.layout = worlds::Layout::kDoorway;
+  s.doorway.width_m = width_m;
+  s.beyond.type = worlds::Beyond::kRoom;
+  s.chair = {x, y, yaw_deg};
+  s.user.hesitation_probability = 0.0;
+  s.time_limit_s = 40.0;
+  return s;
+}
+
+TEST(ClosedLoop, ThroughAStraightDoorAndThroughOneApproachedAtAnAngle) {
+  for (const auto& s : {doorway(0.90, -2.5, 0.0, 0.0), doorway(0.86, -2.6, 0.8, -35.0)}) {
+    const EpisodeResult r = run_episode(s, chair(), fast());
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.chair.y_m << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0);
+    EXPECT_TRUE(r.offered);
+    EXPECT_GT(r.detection_distance_m, 1.0);
+    EXPECT_GT(r.min_clearance_m, 0.0);
+    EXPECT_LT(r.min_clearance_m, 0.5 * (s.clear_width_m() - 0.61) + 0.02);  // it really went through the opening
+    ASSERT_FALSE(r.trajectory.empty());
+    EXPECT_GT(r.trajectory.back().x_m, s.wall.thickness_m);
+    EXPECT_LT(r.peak_lateral_acc_mps2, 1.0);
+  }
+}
+
+TEST(ClosedLoop, GeneratedDoorsOfEachProfileNeverCollide) {
+  int passed = 0;
+  for (const auto profile : {worlds::Profile::kPaper, worlds::Profile::kNegatives, worlds::Profile::kHard}) {
+    for (int i = 0; i < 2; ++i) {
+      const worlds::Scenario s = worlds::generate_scenario(profile, 7, i);
+      const EpisodeResult r = run_episode(s, chair(), fast());
+      EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+      EXPECT_FALSE(r.pedestrian_contact) << s.name;
+      if (!r.passable) {
+        EXPECT_FALSE(r.offered) << s.name << ": a door icon for an impassable gap (" << r.clear_width_m << " m)";
+        EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+      }
+      passed += r.outcome == Outcome::kSuccess;
+    }
+  }
+  EXPECT_GE(passed, 4) << "most of six generated episodes should succeed";
+}
+
+TEST(ClosedLoop, HeadArrayUserTapsAndArrives) {
+  worlds::Scenario s = doorway(0.95, -2.4, -0.3, 10.0);
+  s.user.profile = worlds::UserProfile::kHeadArray;
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0);
+}
+
+TEST(ClosedLoop, AUserWhoStealsControlBackEndsTheTraversal) {
+  worlds::Scenario s = doorway(0.95, -2.5, 0.0, 0.0);
+  s.user.profile = worlds::UserProfile::kOverride;
+  s.user.override_after_s = 1.0;
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_EQ(r.outcome, Outcome::kAbortedByUser) << r.detail;
+  EXPECT_EQ(r.contacts, 0);
+}
+
+TEST(ClosedLoop, ABlockedOpeningStopsTheChairWithoutContact) {
+  worlds::Scenario s = doorway(0.95, -2.5, 0.0, 0.0);
+  worlds::Pedestrian p;  // someone standing in the doorway from 3 s on
+  p.start_time_s = 0.0;
+  p.speed_mps = 1.0;
+  p.path_m = {{0.45, -2.0}, {0.45, 0.0}};
+  s.pedestrians.push_back(p);
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_FALSE(r.pedestrian_contact);
+  EXPECT_NE(r.outcome, Outcome::kSuccess) << r.detail;
+}
+
+TEST(ClosedLoop, SameScenarioSameEpisode) {
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
+  s.faults.can.drop_probability = 0.05;
+  s.faults.depth_drop_probability = 0.1;
+  const EpisodeResult a = run_episode(s, chair(), fast());
+  const EpisodeResult b = run_episode(s, chair(), fast());
+  EXPECT_EQ(a.outcome, b.outcome);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    ASSERT_EQ(a.trajectory[i].x_m, b.trajectory[i].x_m) << i;
+    ASSERT_EQ(a.trajectory[i].yaw_rad, b.trajectory[i].yaw_rad) << i;
+  }
+}
+
+TEST(ClosedLoop, TwoProcessModeGivesTheSameEpisodeAsInProcess) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 7, 0);
+  const EpisodeResult local = run_episode(s, chair(), fast());
+
+  const std::string socket = ::testing::TempDir() + "/copilot_parity.sock";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string uri = "bridge://" + socket;
+    const std::string bin = COPILOT_BINARY_DIR "/stack/app/copilot";
+    execl(bin.c_str(), bin.c_str(), "--depth", uri.c_str(), "--depth", uri.c_str(), "--can", uri.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  EpisodeParams p = fast();
+  p.bridge_socket = socket;
+  p.bridge_timeout_s = 20.0;
+  const EpisodeResult remote = run_episode(s, chair(), p);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "copilot exit status " << status;
+
+  EXPECT_EQ(remote.outcome, local.outcome) << remote.detail << " vs " << local.detail;
+  EXPECT_EQ(remote.detection_distance_m, local.detection_distance_m);
+  ASSERT_EQ(remote.trajectory.size(), local.trajectory.size());
+  for (std::size_t i = 0; i < local.trajectory.size(); ++i) {
+    ASSERT_EQ(remote.trajectory[i].x_m, local.trajectory[i].x_m) << "t " << local.trajectory[i].t_s;
+    ASSERT_EQ(remote.trajectory[i].y_m, local.trajectory[i].y_m) << "t " << local.trajectory[i].t_s;
+    ASSERT_EQ(remote.trajectory[i].state, local.trajectory[i].state) << "t " << local.trajectory[i].t_s;
+  }
+}
+
+}  // namespace
+}  // namespace copilot::sim
