@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 
 #include "stack/core/yaml_params.h"
@@ -38,7 +39,7 @@ CaptureSet load_capture_set(const std::string& dir) {
   return s;
 }
 
-std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& in) {
+std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& in, const WallPlaneParams& plane) {
   std::vector<WallCapture> out;
   for (const auto& c : set.captures) {
     WallCapture w;
@@ -49,9 +50,9 @@ std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIn
                                ", the sensor is " + std::to_string(in.width_px) + "x" + std::to_string(in.height_px));
     }
     try {
-      w.normal = fit_plane(w.depth, in).first;  // the orientation from the points ...
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(path + ": plane not found: " + e.what());
+      w.normal = fit_wall_plane(w.depth, in, plane).normal;  // the orientation by RANSAC ...
+    } catch (const PlaneNotFound& e) {
+      throw std::runtime_error(path + ": " + e.what());
     }
     w.offset_m = c.distance_m;  // ... the offset from the tape measure
     out.push_back(std::move(w));
@@ -91,6 +92,41 @@ std::vector<DepthErrorRow> depth_errors(const std::vector<WallCapture>& captures
     rows.push_back({1e-3 * static_cast<double>(mm), err / n, spread / n, static_cast<int>(group.size())});
   }
   return rows;
+}
+
+AlignReading align_reading(const DepthImage& depth, const DepthIntrinsics& in, double tolerance_deg,
+                           const WallPlaneParams& plane) {
+  AlignReading r;
+  try {
+    r.plane = fit_wall_plane(depth, in, plane);
+  } catch (const PlaneNotFound& e) {
+    r.error = e.what();
+    return r;
+  }
+  r.found = true;
+  const Eigen::Vector3d& n = r.plane.normal;
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  r.angle_deg = optical_axis_angle_rad(r.plane) * kDeg;
+  r.turn_right_deg = std::atan2(n.x(), n.z()) * kDeg;
+  r.tilt_down_deg = std::atan2(n.y(), n.z()) * kDeg;
+  r.aligned = r.angle_deg <= tolerance_deg;
+  return r;
+}
+
+std::string format_align_line(const AlignReading& r) {
+  char line[200];
+  if (!r.found) {
+    std::snprintf(line, sizeof line, "no wall  (%s)", r.error.c_str());
+  } else if (r.aligned) {
+    std::snprintf(line, sizeof line, "angle %.2f deg  ALIGNED  (wall %.3f m, %.0f %% inliers)", r.angle_deg,
+                  r.plane.offset_m, 100.0 * r.plane.inlier_fraction);
+  } else {
+    std::snprintf(line, sizeof line, "angle %.2f deg  turn %s %.2f deg, tilt %s %.2f deg  (wall %.3f m, %.0f %% inliers)",
+                  r.angle_deg, r.turn_right_deg >= 0.0 ? "right" : "left", std::abs(r.turn_right_deg),
+                  r.tilt_down_deg >= 0.0 ? "down" : "up", std::abs(r.tilt_down_deg), r.plane.offset_m,
+                  100.0 * r.plane.inlier_fraction);
+  }
+  return line;
 }
 
 void draw_calibration_report(const std::vector<DepthErrorRow>& before, const std::vector<DepthErrorRow>& after,

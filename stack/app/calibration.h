@@ -9,6 +9,7 @@
 
 #include "stack/core/depth_intrinsics.h"
 #include "stack/perception/depth_lut.h"
+#include "stack/perception/wall_plane.h"
 
 namespace copilot {
 
@@ -36,9 +37,29 @@ void load(ParamReader& r, CaptureSet& s);
 // Reads DIR/captures.yaml strictly; throws ParamError (file, line, key) or std::runtime_error.
 CaptureSet load_capture_set(const std::string& dir);
 
-// Reads every capture: its depth frame, the wall's orientation fitted to its
-// points and its offset from the tape measure. Throws naming the bad capture.
-std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& intrinsics);
+// Reads every capture: its depth frame, the wall's orientation by RANSAC on its
+// points (least-squares refined on the inliers) and its offset from the tape
+// measure. Throws naming the bad capture (size, "plane not found").
+std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& intrinsics,
+                                            const WallPlaneParams& plane = {});
+
+// `copilot-calibrate align`: one frame's wall plane and how far the optical
+// axis is from square to it. The turn is in the sensor's native image axes
+// (x right, y down): turning by turn_right_deg and tilting by tilt_down_deg
+// squares it. found == false (error says why) where no plane holds.
+struct AlignReading {
+  bool found{false};
+  std::string error;
+  WallPlane plane;
+  double angle_deg{0.0};       // optical axis to wall normal
+  double turn_right_deg{0.0};  // about the image's y axis, + = towards image +x
+  double tilt_down_deg{0.0};   // about the image's x axis, + = towards image +y
+  bool aligned{false};         // angle_deg <= the tolerance
+};
+AlignReading align_reading(const DepthImage& depth, const DepthIntrinsics& intrinsics, double tolerance_deg = 1.0,
+                           const WallPlaneParams& plane = {});
+// "angle 0.62 deg  ALIGNED  (...)", "angle 3.10 deg  turn right 3.08 deg, tilt down 0.31 deg  (...)" or "no wall  (...)".
+std::string format_align_line(const AlignReading& reading);
 
 // Per distance: the mean |error| of the per-pixel mean depth against the wall,
 // and the mean per-pixel standard deviation over frames (the paper's Fig. 2).

@@ -1,4 +1,5 @@
-// copilot-calibrate: intrinsic depth calibration from flat-wall captures (CoPilot §4.1).
+// copilot-calibrate: intrinsic depth calibration from flat-wall captures, and
+// live alignment feedback while squaring a sensor to a wall (CoPilot §4.1).
 
 #include <CLI/CLI.hpp>
 
@@ -8,6 +9,7 @@
 
 #include "stack/app/calibration.h"
 #include "stack/core/chair_model.h"
+#include "stack/io/depth_source.h"
 
 int main(int argc, char** argv) {
   using namespace copilot;
@@ -27,8 +29,52 @@ int main(int argc, char** argv) {
   report->add_option("--lut", lut_path, "LUT file from `intrinsic`")->required()->check(CLI::ExistingFile);
   report->add_option("--out", out, "PNG to write")->required();
   report->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
+  std::string depth_uri;
+  std::string sensor_link;
+  int max_frames = 0;
+  double tolerance_deg = 1.0;
+  auto* align = app.add_subcommand("align", "live feedback while squaring the sensor to a flat wall: per frame the wall plane "
+                                             "by RANSAC and the angle between the optical axis and the wall normal");
+  align->add_option("--depth", depth_uri, "depth source: png://DIR, openni2://[DEVICE], oni://FILE")->required();
+  align->add_option("--frames", max_frames, "stop after this many frames (0: when the source is finished)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  align->add_option("--sensor", sensor_link, "the sensor's link on the chair, for its intrinsics (default: the first sensor)");
+  align->add_option("--tolerance-deg", tolerance_deg, "aligned when the angle is at most this")->capture_default_str()
+      ->check(CLI::Range(0.01, 45.0));
+  align->add_option("--urdf", urdf, "chair URDF (for the sensor's intrinsics)")->capture_default_str()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*align) {
+      const ChairModel chair = load_chair_model(urdf);
+      if (chair.sensors.empty()) throw std::runtime_error(urdf + ": the chair has no sensors");
+      const SensorMount& mount = sensor_link.empty() ? chair.sensors.front() : chair.sensor(sensor_link);
+      const DepthIntrinsics& in = mount.intrinsics;
+      auto source = open_depth_source(depth_uri);
+      std::printf("aligning %s (%dx%d) from %s; aligned within %.2f deg\n", mount.link.c_str(), in.width_px, in.height_px,
+                  depth_uri.c_str(), tolerance_deg);
+      int frames = 0, aligned = 0, waited_s = 0;
+      DepthImage img;
+      while (max_frames == 0 || frames < max_frames) {
+        if (!source->poll(img, 1.0)) {
+          if (source->finished()) break;
+          if (++waited_s >= 10) throw std::runtime_error(depth_uri + ": no frame for 10 s");
+          continue;
+        }
+        waited_s = 0;
+        if (img.width != in.width_px || img.height != in.height_px) {
+          throw std::runtime_error(depth_uri + ": frame " + std::to_string(frames) + " is " + std::to_string(img.width) +
+                                   "x" + std::to_string(img.height) + ", " + mount.link + " is " +
+                                   std::to_string(in.width_px) + "x" + std::to_string(in.height_px));
+        }
+        const AlignReading r = align_reading(img, in, tolerance_deg);
+        aligned += r.aligned ? 1 : 0;
+        std::printf("frame %4d  %s\n", frames, format_align_line(r).c_str());
+        std::fflush(stdout);
+        ++frames;
+      }
+      std::printf("%d frames, %d aligned\n", frames, aligned);
+      return 0;
+    }
     const CaptureSet set = load_capture_set(captures);
     const ChairModel chair = load_chair_model(urdf);
     const DepthIntrinsics& in = chair.sensor(set.sensor).intrinsics;

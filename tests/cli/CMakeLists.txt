@@ -109,3 +109,25 @@ file(MAKE_DIRECTORY ${OUT}/cal_badkey)
 file(WRITE ${OUT}/cal_badkey/captures.yaml "sensor: left_depth_optical\nwidth_px: 640\nheight_px: 480\ncaptures:\n  - {file: a.png, distance: 1.0}\n")
 add_test(NAME cli.calibrate_bad_index COMMAND ${CAL} intrinsic --captures ${OUT}/cal_badkey --out ${OUT}/bad_lut.yml)
 set_tests_properties(cli.calibrate_bad_index PROPERTIES PASS_REGULAR_EXPRESSION "captures\\.yaml:5: captures\\[0\\]\\.distance_m: missing required key")
+
+# copilot-calibrate align: live squaring to a wall, on png:// sequences of rendered walls
+add_test(NAME cli.calibrate_align_capture_tilted COMMAND ${SIM} wall-capture --sensor left --depths 2.0 --tilt-deg 5 --frames 3 --seed 5 --out ${OUT}/align_tilted)
+add_test(NAME cli.calibrate_align_capture_square COMMAND ${SIM} wall-capture --sensor left --depths 1.5 --tilt-deg -0.4 --frames 3 --seed 6 --out ${OUT}/align_square)
+add_test(NAME cli.calibrate_align_tilted COMMAND ${CAL} align --depth png://${OUT}/align_tilted)
+set_tests_properties(cli.calibrate_align_tilted PROPERTIES DEPENDS cli.calibrate_align_capture_tilted
+  PASS_REGULAR_EXPRESSION "frame +0  angle (4\\.[5-9]|5\\.[0-4])[0-9]* deg  turn right (4\\.[5-9]|5\\.[0-4]).*3 frames, 0 aligned"
+  FAIL_REGULAR_EXPRESSION "ALIGNED")
+add_test(NAME cli.calibrate_align_square COMMAND ${CAL} align --depth png://${OUT}/align_square --frames 2)
+set_tests_properties(cli.calibrate_align_square PROPERTIES DEPENDS cli.calibrate_align_capture_square
+  PASS_REGULAR_EXPRESSION "frame +0  angle 0\\.[0-9]+ deg  ALIGNED.*frame +1  angle 0\\.[0-9]+ deg  ALIGNED.*2 frames, 2 aligned"
+  FAIL_REGULAR_EXPRESSION "turn")
+add_test(NAME cli.calibrate_align_missing_folder COMMAND ${CAL} align --depth png://${OUT}/no_such_walls)
+set_tests_properties(cli.calibrate_align_missing_folder PROPERTIES
+  PASS_REGULAR_EXPRESSION "copilot-calibrate: png://.*/no_such_walls: no such folder")
+add_test(NAME cli.calibrate_align_missing_folder_fails COMMAND ${CAL} align --depth png://${OUT}/no_such_walls)
+set_tests_properties(cli.calibrate_align_missing_folder_fails PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.calibrate_align_bad_scheme COMMAND ${CAL} align --depth kinect://0)
+set_tests_properties(cli.calibrate_align_bad_scheme PROPERTIES PASS_REGULAR_EXPRESSION "copilot-calibrate: .*kinect://0")
+add_test(NAME cli.calibrate_align_bad_sensor COMMAND ${CAL} align --depth png://${OUT}/align_square --sensor rear_depth_optical)
+set_tests_properties(cli.calibrate_align_bad_sensor PROPERTIES DEPENDS cli.calibrate_align_capture_square
+  PASS_REGULAR_EXPRESSION "copilot-calibrate: .*no sensor 'rear_depth_optical'")
