@@ -57,6 +57,17 @@ std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIn
     w.offset_m = c.distance_m;  // ... the offset from the tape measure
     out.push_back(std::move(w));
   }
+  // The frames of one wall position (same distance and tilt) share its plane: their mean
+  // orientation, which averages the per-frame noise out of the fitted normal.
+  std::map<std::pair<long, long>, Eigen::Vector3d> mean_normal;
+  const auto key = [](const CaptureEntry& c) {
+    return std::pair{std::lround(1000.0 * c.distance_m), std::lround(100.0 * c.tilt_deg)};
+  };
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    auto [it, fresh] = mean_normal.try_emplace(key(set.captures[k]), Eigen::Vector3d::Zero());
+    it->second += out[k].normal;
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) out[k].normal = mean_normal.at(key(set.captures[k])).normalized();
   return out;
 }
 
