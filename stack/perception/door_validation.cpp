@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "stack/core/yaml_params.h"
 
@@ -21,6 +22,7 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("edge_margin_fraction", p.edge_margin_fraction);
   r.field("thin_obstacle_lead_m", p.thin_obstacle_lead_m);
   r.field("max_wall_angle_rad", p.max_wall_angle_rad);
+  r.field("edge_columns", p.edge_columns);
   r.ensure(p.min_width_m > 0.0 && p.min_width_m < p.max_width_m, "max_width_m", "must exceed min_width_m > 0");
   r.ensure(p.max_yaw_rad > 0.0 && p.max_yaw_rad < 1.58, "max_yaw_rad", "must be in (0, pi/2)");
   r.ensure(p.min_free_fraction >= 0.0 && p.min_free_fraction <= 1.0, "min_free_fraction", "must be in [0, 1]");
@@ -29,16 +31,20 @@ void load(ParamReader& r, DoorValidationParams& p) {
 namespace {
 
 // A doorway is an opening in a wall: beside at least one jamb the boundaries
-// run along the door line. The other side may show a leaf swung towards the
-// chair, or lie at the image edge; a corridor's side walls fail on both, and
-// free-standing posts (table legs) have no wall at all.
-bool walls_beside(const DoorwayGap& g, const DoorValidationParams& p) {
+// run along the door line; a corridor's side walls do not, and free-standing
+// posts (table legs) have no wall at all. Where one jamb lies at the image edge
+// (nothing seen beside it), a door leaf swung towards the chair from the other
+// jamb (against the door normal) shows the door instead.
+bool walls_beside(const DoorwayGap& g, const Eigen::Vector2d& normal, int width_px, const DoorValidationParams& p) {
   const Eigen::Vector2d line = (g.left_m - g.right_m).normalized();  // right jamb to left jamb
   const double min_cos = std::cos(p.max_wall_angle_rad);
+  const bool left_at_edge = g.left_wall_dir.isZero() && g.left_column < p.edge_columns;
+  const bool right_at_edge = g.right_wall_dir.isZero() && g.right_column >= width_px - p.edge_columns;
   int aligned = 0;
-  for (const auto& [dir, along] : {std::pair{g.left_wall_dir, line}, std::pair{g.right_wall_dir, Eigen::Vector2d(-line)}}) {
+  for (const auto& [dir, along, other_at_edge] : {std::tuple{g.left_wall_dir, line, right_at_edge},
+                                                  std::tuple{g.right_wall_dir, Eigen::Vector2d(-line), left_at_edge}}) {
     if (dir.isZero()) continue;
-    aligned += dir.dot(along) > min_cos ? 1 : 0;
+    aligned += (dir.dot(along) > min_cos || (other_at_edge && -dir.dot(normal) > min_cos)) ? 1 : 0;
   }
   return aligned > 0;
 }
@@ -66,7 +72,7 @@ std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, c
       c.rejection = DoorRejection::kTooWide;
     } else if (std::abs(door.yaw_rad) > p.max_yaw_rad) {
       c.rejection = DoorRejection::kYaw;
-    } else if (!walls_beside(g, p)) {
+    } else if (!walls_beside(g, door.normal, d.width, p)) {
       c.rejection = DoorRejection::kNoWall;
     } else {
       // Ray trace through the opening: every column between the jambs must see

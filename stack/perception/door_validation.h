@@ -32,6 +32,8 @@ struct DoorValidationParams {
   double thin_obstacle_lead_m{0.15};   // ... counted from this far in front of the sill line (a table's top
                                        // overhangs its legs; a door's opening has nothing there below the header)
   double max_wall_angle_rad{0.61};     // the wall beside a jamb vs the door line (35 deg): else no wall
+  int edge_columns{24};                // a jamb this close to I_D's edge with no wall seen beside it is cut off by
+                                       // the view: then a leaf swung out (towards the chair) at the other jamb shows a door
 };
 void load(ParamReader& r, DoorValidationParams& p);
 
