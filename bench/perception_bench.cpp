@@ -16,6 +16,7 @@
 #include "stack/perception/door_validation.h"
 #include "stack/perception/feature_detector.h"
 #include "stack/perception/occupancy_histogram.h"
+#include "stack/perception/wall_plane.h"
 #include "stack/perception/warp_fuse.h"
 #include "worlds/world_geometry.h"
 
@@ -150,6 +151,31 @@ void BM_WholePipelineFeatures(benchmark::State& state) {
   state.counters["door_found"] = static_cast<double>(found) / static_cast<double>(state.iterations());
 }
 
+// copilot-calibrate align's per-frame cost: the RANSAC wall plane of one VGA
+// frame of a wall at 2 m turned 5 deg (carmine-1.09, measured Redwood distortion).
+void BM_WallPlaneRansac(benchmark::State& state) {
+  const ChairModel& chair = frames().chair;
+  worlds::Scenario s;
+  worlds::WorldGeometry g;
+  g.parts.push_back({"wall", worlds::Part::Shape::kBox, {0.1, 14.0, 8.0},
+                     Eigen::Isometry3d(Eigen::Translation3d(2.05, 0, 3.0)), worlds::Material::kMatte, false});
+  sim::DepthRenderer renderer(s, g, nullptr);
+  sim::SimulatedDepthSensor sensor(renderer, chair.sensors[0], sim::structured_light_preset("carmine-1.09"), 3);
+  DepthImage wall;
+  sensor.capture_at(Transform3<frame::World, frame::Sensor>(
+                        rotation_from_rpy(0, 0, 5.0 * std::numbers::pi / 180.0) * rotation_body_optical(),
+                        Eigen::Vector3d(0, 0, 1.5)),
+                    0.0, 0, wall);
+  WallPlane p;
+  for (auto _ : state) {
+    p = fit_wall_plane(wall, chair.sensors[0].intrinsics);
+    benchmark::DoNotOptimize(p.normal.data());
+  }
+  state.counters["angle_deg"] = optical_axis_angle_rad(p) * 180.0 / std::numbers::pi;
+  state.counters["inliers_pct"] = 100.0 * p.inlier_fraction;
+}
+
+BENCHMARK(BM_WallPlaneRansac)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LutCorrection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WarpFuseTwoVga)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OccupancyHistogram)->Unit(benchmark::kMillisecond);
