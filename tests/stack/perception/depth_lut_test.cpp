@@ -3,6 +3,7 @@
 // 0.75 ... 2.75 m, head-on and turned +-10 deg.
 
 #include "stack/perception/depth_lut.h"
+#include "stack/perception/wall_plane.h"
 
 #include <gtest/gtest.h>
 
@@ -78,20 +79,35 @@ Errors errors(const std::vector<WallCapture>& frames, const DepthIntrinsics& in,
   return {bias / n, spread / n};
 }
 
-void calibrate_and_check(sim::DistortionModel distortion, const char* label) {
+// As copilot-calibrate does it: the wall's orientation from its frames (the mean
+// of their RANSAC normals) in place of the true one; the offset stays the tape's.
+std::vector<WallCapture> with_fitted_plane(std::vector<WallCapture> frames, const DepthIntrinsics& in) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& f : frames) sum += fit_wall_plane(f.depth, in).normal;
+  for (auto& f : frames) f.normal = sum.normalized();
+  return frames;
+}
+
+enum class Planes { kTrue, kFitted };
+
+void calibrate_and_check(sim::DistortionModel distortion, const char* label, Planes planes = Planes::kTrue,
+                         int test_frames = 12) {
   const SensorMount& mount = left_mount();
   sim::StructuredLightParams p = sim::structured_light_preset("carmine-1.09");
   p.distortion = distortion;
+  const auto prepare = [&](std::vector<WallCapture> f) {
+    return planes == Planes::kFitted ? with_fitted_plane(std::move(f), mount.intrinsics) : f;
+  };
   std::vector<WallCapture> training;
   std::uint64_t frame = 0;
   for (double d : {0.5, 1.0, 1.5, 2.0, 2.5, 3.0}) {
-    for (auto& c : walls(mount, p, d, 0.0, 6, frame)) training.push_back(std::move(c));
+    for (auto& c : prepare(walls(mount, p, d, 0.0, 6, frame))) training.push_back(std::move(c));
     frame += 20;
   }
   const DepthLut lut = fit_depth_lut(training, mount.intrinsics);
   for (double d : {0.75, 1.25, 1.75, 2.25, 2.75}) {
     for (double tilt : {0.0, -10.0, 10.0}) {
-      const auto test = walls(mount, p, d, tilt, 12, 1000 + frame);
+      const auto test = prepare(walls(mount, p, d, tilt, test_frames, 1000 + frame));
       frame += 20;
       const Errors before = errors(test, mount.intrinsics, nullptr);
       const Errors after = errors(test, mount.intrinsics, &lut);
@@ -113,6 +129,12 @@ TEST(DepthLut, CalibratesAwayTheMeasuredRedwoodDistortion) {
 
 TEST(DepthLut, CalibratesAwayASerialSeededPattern) {
   calibrate_and_check(sim::DistortionModel::kSynthetic, "synthetic");
+}
+
+// The bar with the planes fitted from the captures themselves, as on a real rig
+// (16 frames per new wall: the per-pixel mean of fewer keeps noise the LUT cannot remove).
+TEST(DepthLut, CalibratesAwayTheRedwoodDistortionWithFittedPlanes) {
+  calibrate_and_check(sim::DistortionModel::kRedwood, "redwood, fitted planes", Planes::kFitted, 16);
 }
 
 TEST(DepthLut, FitPlaneRecoversTheWall) {
