@@ -50,6 +50,8 @@ copilot_test(sim/drive_episode_test.cpp DEPS copilot_sim)
 copilot_test(sim/depth_sensor_test.cpp DEPS copilot_sim)
 copilot_test(sim/closed_loop_test.cpp DEPS copilot_sim)
 add_dependencies(closed_loop_test copilot)
+copilot_test(bench/copilot_bench_test.cpp DEPS copilot_regression)
+add_dependencies(copilot_bench_test copilot-bench)
 
 # The executables' edges: bad input gives a named error and a non-zero exit.
 add_subdirectory(cli)
