@@ -21,39 +21,54 @@ void load(ParamReader& r, ObstacleScanParams& p) {
 }
 
 void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanParams& p, ObstacleScan& out) {
-  out.origin_m = d.origin_vehicle_m.head<2>();
   out.rays.clear();
+  const Eigen::Vector2d centre = d.origin_vehicle_m.head<2>();
+  const auto origin_of = [&](int u, int v) -> Eigen::Vector2d {
+    const std::size_t i = static_cast<std::size_t>(v * d.width + u);
+    if (i < d.sensor.size() && d.sensor[i] < d.sensor_origins_vehicle_m.size()) return d.sensor_origins_vehicle_m[d.sensor[i]].head<2>();
+    return centre;
+  };
   // Per column, in-band returns counted in bins of depth_window_m; the nearest pair of
   // neighbouring bins holding min_pixels of them is the obstacle (O(n), no sort).
   const double bin = p.depth_window_m;
   const int bins = static_cast<int>(std::ceil(p.max_range_m / bin)) + 2;
   std::vector<int> count(static_cast<std::size_t>(bins));
   std::vector<float> nearest(static_cast<std::size_t>(bins));
+  std::vector<int> nearest_row(static_cast<std::size_t>(bins));
   for (int u = 0; u < d.width; u += p.column_step) {
     std::fill(count.begin(), count.end(), 0);
     float farthest = 0.0f;
+    int farthest_row = 0;
     for (int v = 0; v < d.height; ++v) {
       const float x = d.at(u, v);
       if (x <= 0.0f || x > p.max_range_m) continue;
-      farthest = std::max(farthest, x);
+      if (x > farthest) {
+        farthest = x;
+        farthest_row = v;
+      }
       const double h = d.z_at(v, x) - floor_z_F;
       if (h < p.min_height_m || h > p.max_height_m) continue;
       const auto b = static_cast<std::size_t>(x / bin);
-      if (count[b]++ == 0 || x < nearest[b]) nearest[b] = x;
+      if (count[b]++ == 0 || x < nearest[b]) {
+        nearest[b] = x;
+        nearest_row[b] = v;
+      }
     }
     ScanRay ray;
     bool have = false;
     for (std::size_t b = 0; b + 1 < count.size(); ++b) {
       if (count[b] + count[b + 1] >= p.min_pixels && count[b] > 0) {
         const double x = nearest[b];
-        ray.end_m = out.origin_m + Eigen::Vector2d(x, d.y_at(u, x));
+        ray.origin_m = origin_of(u, nearest_row[b]);
+        ray.end_m = centre + Eigen::Vector2d(x, d.y_at(u, x));
         ray.hit = true;
         have = true;
         break;
       }
     }
     if (!have && farthest > 0.0f) {
-      ray.end_m = out.origin_m + Eigen::Vector2d(farthest, d.y_at(u, farthest));
+      ray.origin_m = origin_of(u, farthest_row);
+      ray.end_m = centre + Eigen::Vector2d(farthest, d.y_at(u, farthest));
       ray.hit = false;
       have = true;
     }

@@ -36,6 +36,7 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
   log_odds_.assign(cells, 0);
   seen_.assign(cells, 0);
+  hit_stamp_.assign(cells, 0);
   distance_m_.assign(cells, static_cast<float>(params_.size_m));
   origin_m_ = Eigen::Vector2d::Constant(-0.5 * n_ * params_.resolution_m);
   // The outline, sampled every 3/4 cell (a point obstacle between two samples is then
@@ -94,6 +95,7 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
   }
   log_odds_.swap(lo);
   seen_.swap(seen);
+  std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
   origin_m_ += Eigen::Vector2d(sx, sy) * params_.resolution_m;
 }
 
@@ -105,7 +107,17 @@ void RollingCostmap::set_occupied(const Eigen::Vector2d& p, bool occupied) {
   log_odds_[i] = static_cast<std::int8_t>(occupied ? params_.max_log_odds : params_.min_log_odds);
 }
 
-// Bresenham from (x0, y0) to (x1, y1): misses on the way, a hit (or a miss) at the end.
+void RollingCostmap::mark(int x, int y) {
+  if (x < 0 || y < 0 || x >= n_ || y >= n_) return;
+  const auto i = static_cast<std::size_t>(index(x, y));
+  if (hit_stamp_[i] == scan_) return;  // one hit per cell per scan
+  hit_stamp_[i] = scan_;
+  seen_[i] = 1;
+  log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + params_.hit_weight, params_.min_log_odds, params_.max_log_odds));
+}
+
+// Bresenham from (x0, y0) to (x1, y1): misses on the way (and at the end of a free
+// ray), except in cells this scan hit.
 void RollingCostmap::trace(int x0, int y0, int x1, int y1, bool hit) {
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int stx = x0 < x1 ? 1 : -1, sty = y0 < y1 ? 1 : -1;
@@ -113,11 +125,12 @@ void RollingCostmap::trace(int x0, int y0, int x1, int y1, bool hit) {
   int x = x0, y = y0;
   for (;;) {
     const bool last = x == x1 && y == y1;
-    if (x >= 0 && y >= 0 && x < n_ && y < n_) {
+    if (x >= 0 && y >= 0 && x < n_ && y < n_ && !(last && hit)) {
       const auto i = static_cast<std::size_t>(index(x, y));
       seen_[i] = 1;
-      const int w = last && hit ? params_.hit_weight : -params_.miss_weight;
-      log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + w, params_.min_log_odds, params_.max_log_odds));
+      if (hit_stamp_[i] != scan_) {
+        log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] - params_.miss_weight, params_.min_log_odds, params_.max_log_odds));
+      }
     }
     if (last) break;
     const int e2 = 2 * err;
@@ -134,10 +147,16 @@ void RollingCostmap::trace(int x0, int y0, int x1, int y1, bool hit) {
 
 void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T) {
   recenter(T.translation_m);
-  const Eigen::Vector2d o = T * scan.origin_m;
-  const Eigen::Vector2d oc = (o - origin_m_) / params_.resolution_m;
-  const int x0 = static_cast<int>(std::floor(oc.x())), y0 = static_cast<int>(std::floor(oc.y()));
+  if (++scan_ == 0) {  // the stamp wrapped (after 4e9 scans): start over
+    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
+    scan_ = 1;
+  }
+  // Rays clipped to the range, as cells; hits first, then the clearing.
+  std::vector<RayEnd>& ends = ends_;
+  ends.clear();
   for (const ScanRay& ray : scan.rays) {
+    const Eigen::Vector2d o = T * ray.origin_m;
+    const Eigen::Vector2d oc = (o - origin_m_) / params_.resolution_m;
     Eigen::Vector2d end = T * ray.end_m;
     bool hit = ray.hit;
     const double len = (end - o).norm();
@@ -146,8 +165,13 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
       hit = false;
     }
     const Eigen::Vector2d ec = (end - origin_m_) / params_.resolution_m;
-    trace(x0, y0, static_cast<int>(std::floor(ec.x())), static_cast<int>(std::floor(ec.y())), hit);
+    ends.push_back({static_cast<int>(std::floor(oc.x())), static_cast<int>(std::floor(oc.y())), static_cast<int>(std::floor(ec.x())),
+                    static_cast<int>(std::floor(ec.y())), hit});
   }
+  for (const RayEnd& c : ends) {
+    if (c.hit) mark(c.x, c.y);
+  }
+  for (const RayEnd& c : ends) trace(c.x0, c.y0, c.x, c.y, c.hit);
   refresh();
 }
 

@@ -35,14 +35,16 @@ void load(ParamReader& r, CostmapParams& p);
 
 enum class CellState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
-// One ray of an obstacle scan, in the vehicle frame: from the sensor origin to
-// end_m; hit = an obstacle ends it (else the space up to end_m was seen free).
+// One ray of an obstacle scan, in the vehicle frame: from the sensor that saw it
+// (origin_m) to end_m; hit = an obstacle ends it (else the space up to end_m was
+// seen free). Tracing from the real sensor, not a virtual centre between two,
+// keeps a ray from clearing what only the other sensor's line of sight passed.
 struct ScanRay {
+  Eigen::Vector2d origin_m{Eigen::Vector2d::Zero()};
   Eigen::Vector2d end_m{Eigen::Vector2d::Zero()};
   bool hit{false};
 };
 struct ObstacleScan {
-  Eigen::Vector2d origin_m{Eigen::Vector2d::Zero()};  // vehicle frame
   std::vector<ScanRay> rays;
 };
 
@@ -54,7 +56,9 @@ class RollingCostmap {
   // that enter are unknown.
   void recenter(const Eigen::Vector2d& p_odom);
   // Marks and clears one scan taken at pose T_odom_vehicle, then refreshes the
-  // distance field. Recenters first.
+  // distance field. Recenters first. Hits are marked before any ray clears, and a
+  // ray never clears a cell another ray of the same scan ends in: a thin obstacle
+  // seen at a grazing angle (a door leaf edge-on) is not wiped by the rays passing it.
   void update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T_odom_vehicle);
   // Sets one cell directly (tests, synthetic maps); call refresh() afterwards.
   void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
@@ -88,12 +92,20 @@ class RollingCostmap {
   int index(int ix, int iy) const { return iy * n_ + ix; }
   bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
   void trace(int x0, int y0, int x1, int y1, bool hit);
+  void mark(int x, int y);
 
   CostmapParams params_;
   int n_{0};
   Eigen::Vector2d origin_m_{Eigen::Vector2d::Zero()};
   std::vector<std::int8_t> log_odds_;
   std::vector<std::uint8_t> seen_;
+  std::vector<std::uint32_t> hit_stamp_;  // the scan that last hit each cell (misses skip this scan's hits)
+  std::uint32_t scan_{0};
+  struct RayEnd {
+    int x0, y0, x, y;
+    bool hit;
+  };
+  std::vector<RayEnd> ends_;  // reused per scan
   std::vector<float> distance_m_;
   std::vector<Eigen::Vector2d> outline_;
 };

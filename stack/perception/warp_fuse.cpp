@@ -35,6 +35,8 @@ WarpFuse::WarpFuse(const std::vector<SensorMount>& sensors, const FusedImagePara
   if (!sensors.empty()) mid /= static_cast<double>(sensors.size());
   f.origin_vehicle_m = mid;
   f.x_m.assign(static_cast<std::size_t>(f.width * f.height), 0.0f);
+  f.sensor.assign(f.x_m.size(), 0);
+  for (const auto& s : sensors) f.sensor_origins_vehicle_m.push_back(s.T_vehicle_sensor.translation());
 
   for (const auto& s : sensors) {
     SensorRays r;
@@ -85,8 +87,12 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
         const int uf = static_cast<int>(uu);
         const int vf = static_cast<int>(vv);
         if (uf >= W || vf >= H) continue;
-        float& cell = out.x_m[static_cast<std::size_t>(vf * W + uf)];
-        if (cell == 0.0f || p.x() < cell) cell = p.x();
+        const auto i = static_cast<std::size_t>(vf * W + uf);
+        float& cell = out.x_m[i];
+        if (cell == 0.0f || p.x() < cell) {
+          cell = p.x();
+          out.sensor[i] = static_cast<std::uint8_t>(k);
+        }
       }
     }
   }

@@ -35,6 +35,8 @@ struct FusedDepth {
   double fx_px{0}, fy_px{0}, cx_px{0}, cy_px{0};
   Eigen::Vector3d origin_vehicle_m{Eigen::Vector3d::Zero()};  // F's origin in the vehicle frame
   std::vector<float> x_m;
+  std::vector<std::uint8_t> sensor;                   // per pixel: which sensor's point won (ray tracing starts there)
+  std::vector<Eigen::Vector3d> sensor_origins_vehicle_m;  // each sensor's optical centre, vehicle frame
 
   float at(int u, int v) const { return x_m[static_cast<std::size_t>(v * width + u)]; }
   // The lateral (y) and vertical (z) F coordinates of pixel (u, v) at forward distance x.

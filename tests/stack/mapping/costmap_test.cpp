@@ -19,7 +19,7 @@ ObstacleScan fan(double range_m, bool hit, double half_angle_rad, int rays) {
   ObstacleScan s;
   for (int i = 0; i < rays; ++i) {
     const double a = -half_angle_rad + 2.0 * half_angle_rad * i / (rays - 1);
-    s.rays.push_back({range_m * Eigen::Vector2d(std::cos(a), std::sin(a)), hit});
+    s.rays.push_back({Eigen::Vector2d::Zero(), range_m * Eigen::Vector2d(std::cos(a), std::sin(a)), hit});
   }
   return s;
 }

@@ -1,0 +1,84 @@
+// Issue 6's planning budget: one costmap update (a 320-ray scan of a doorway)
+// plus one local-planning cycle of >= 400 trajectories, goal <= 2 ms on one core.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "stack/core/chair_model.h"
+#include "stack/mapping/costmap.h"
+#include "stack/planning/door_path.h"
+#include "stack/planning/local_planner.h"
+
+namespace {
+
+using namespace copilot;
+using Pose = Transform2<frame::Odom, frame::Vehicle>;
+
+const ChairModel& chair() {
+  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
+  return m;
+}
+
+// What the sensors see from 2 m: a wall at x = 2 with a 0.9 m opening, a room 3 m beyond, over 80 degrees.
+ObstacleScan doorway_scan() {
+  ObstacleScan s;
+  const Eigen::Vector2d origin(0.1, 0.0);
+  for (int i = 0; i < 320; ++i) {
+    const double a = (-40.0 + 80.0 * i / 319.0) * M_PI / 180.0;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double to_wall = 1.9 / d.x();
+    const Eigen::Vector2d hit = origin + to_wall * d;
+    if (std::abs(hit.y()) > 0.45) {
+      s.rays.push_back({origin, hit, true});
+    } else {
+      s.rays.push_back({origin, origin + (4.9 / d.x()) * d, true});
+    }
+  }
+  return s;
+}
+
+void BM_CostmapUpdate(benchmark::State& state) {
+  RollingCostmap map({}, chair().footprint);
+  const ObstacleScan scan = doorway_scan();
+  for (auto _ : state) {
+    map.update(scan, Pose{});
+    benchmark::DoNotOptimize(map.distance_m({1.0, 0.0}));
+  }
+}
+BENCHMARK(BM_CostmapUpdate)->Unit(benchmark::kMillisecond);
+
+void BM_LocalPlan(benchmark::State& state) {
+  RollingCostmap map({}, chair().footprint);
+  const ObstacleScan scan = doorway_scan();
+  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  const LocalPlanner planner;
+  const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
+  int trajectories = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.plan(map, path, Pose(0.0, 0.2, 0.1), {0.3, 0.0});
+    trajectories = r.evaluated;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["trajectories"] = trajectories;
+}
+BENCHMARK(BM_LocalPlan)->Unit(benchmark::kMillisecond);
+
+void BM_CostmapUpdatePlusPlan(benchmark::State& state) {
+  RollingCostmap map({}, chair().footprint);
+  const ObstacleScan scan = doorway_scan();
+  const LocalPlanner planner;
+  const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
+  int trajectories = 0;
+  for (auto _ : state) {
+    map.update(scan, Pose{});
+    const PlanResult r = planner.plan(map, path, Pose(0.0, 0.2, 0.1), {0.3, 0.0});
+    trajectories = r.evaluated;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["trajectories"] = trajectories;
+}
+BENCHMARK(BM_CostmapUpdatePlusPlan)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
