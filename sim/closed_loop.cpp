@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/drive_episode.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "sim/sim_clock.h"
@@ -141,11 +142,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   std::vector<std::unique_ptr<SimulatedDepthSensor>> sensors;
   for (const auto& m : chair.sensors) sensors.push_back(std::make_unique<SimulatedDepthSensor>(renderer, m, params.sensor, s.seed));
 
-  bus::LoopbackFaults faults;
-  faults.latency_s = s.faults.can.latency_s;
-  faults.jitter_s = s.faults.can.jitter_s;
-  faults.drop_probability = s.faults.can.drop_probability;
-  faults.corrupt_probability = s.faults.can.corrupt_probability;
+  const bus::LoopbackFaults faults = loopback_faults(s);
   bus::LoopbackHub hub(s.seed);
   auto stack_bus = hub.connect("stack", faults);
   auto motor_bus = hub.connect("motor_controller", faults);

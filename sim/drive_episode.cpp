@@ -11,16 +11,21 @@
 
 namespace copilot::sim {
 
-DriveResult run_drive(const worlds::Scenario& scenario, const ChairModel& chair, const DemandScript& script,
-                      const DriveOptions& options) {
-  const worlds::WorldGeometry geometry = worlds::build_world(scenario);
-  PhysicsWorld physics(scenario, geometry, chair, options.physics);
-
+bus::LoopbackFaults loopback_faults(const worlds::Scenario& scenario) {
   bus::LoopbackFaults faults;
   faults.latency_s = scenario.faults.can.latency_s;
   faults.jitter_s = scenario.faults.can.jitter_s;
   faults.drop_probability = scenario.faults.can.drop_probability;
   faults.corrupt_probability = scenario.faults.can.corrupt_probability;
+  return faults;
+}
+
+DriveResult run_drive(const worlds::Scenario& scenario, const ChairModel& chair, const DemandScript& script,
+                      const DriveOptions& options) {
+  const worlds::WorldGeometry geometry = worlds::build_world(scenario);
+  PhysicsWorld physics(scenario, geometry, chair, options.physics);
+
+  const bus::LoopbackFaults faults = loopback_faults(scenario);
   bus::LoopbackHub hub(scenario.seed);
   auto stack_bus = hub.connect("stack", faults);
   auto motor_bus = hub.connect("motor_controller", faults);

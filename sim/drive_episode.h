@@ -10,6 +10,7 @@
 #include "sim/demand_script.h"
 #include "sim/motor_controller.h"
 #include "sim/physics_world.h"
+#include "stack/io/loopback_bus.h"
 #include "stack/core/chair_model.h"
 #include "worlds/scenario.h"
 
@@ -39,6 +40,9 @@ struct DriveResult {
   std::vector<Contact> contacts;
   std::uint64_t encoder_frames{0};  // ENCODERS frames the stack side accepted
 };
+
+// The loopback bus faults a scenario asks for (every node's frames suffer them).
+bus::LoopbackFaults loopback_faults(const worlds::Scenario& scenario);
 
 DriveResult run_drive(const worlds::Scenario& scenario, const ChairModel& chair, const DemandScript& script,
                       const DriveOptions& options = {});

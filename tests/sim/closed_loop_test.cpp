@@ -12,14 +12,12 @@
 #include <numbers>
 
 #include "worlds/generator.h"
+#include "tests/support/sim_fixtures.h"
 
 namespace copilot::sim {
 namespace {
 
-const ChairModel& chair() {
-  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
-  return m;
-}
+const ChairModel& chair() { return copilot::testing::test_chair(); }
 
 EpisodeParams fast() {
   EpisodeParams p;

@@ -12,14 +12,12 @@
 #include "sim/sensor/structured_light_model.h"
 #include "worlds/generator.h"
 #include "worlds/world_geometry.h"
+#include "tests/support/sim_fixtures.h"
 
 namespace copilot::sim {
 namespace {
 
-const ChairModel& chair() {
-  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
-  return m;
-}
+const ChairModel& chair() { return copilot::testing::test_chair(); }
 const SensorMount& left() { return find_sensor(chair(), "left"); }
 
 worlds::Part box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& size,

@@ -8,14 +8,12 @@
 
 #include "stack/io/chair_protocol.h"
 #include "worlds/scenario.h"
+#include "tests/support/sim_fixtures.h"
 
 namespace copilot::sim {
 namespace {
 
-const ChairModel& chair() {
-  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
-  return m;
-}
+const ChairModel& chair() { return copilot::testing::test_chair(); }
 
 // An empty world (an open corridor far to the sides) with the chair at the origin facing +x.
 worlds::Scenario open_floor() {

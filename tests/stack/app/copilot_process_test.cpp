@@ -19,16 +19,14 @@
 #include "stack/io/depth_png.h"
 #include "stack/io/depth_source.h"
 #include "worlds/world_geometry.h"
+#include "tests/support/sim_fixtures.h"
 
 namespace copilot {
 namespace {
 
 namespace fs = std::filesystem;
 
-const ChairModel& chair() {
-  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
-  return m;
-}
+const ChairModel& chair() { return copilot::testing::test_chair(); }
 
 struct ProcessRun {
   int status{-1};

@@ -11,14 +11,12 @@
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "worlds/world_geometry.h"
+#include "tests/support/sim_fixtures.h"
 
 namespace copilot {
 namespace {
 
-const ChairModel& chair() {
-  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
-  return m;
-}
+const ChairModel& chair() { return copilot::testing::test_chair(); }
 
 // Two frames per sensor of a 90 cm doorway 2 m ahead, rendered once.
 const std::vector<std::vector<DepthImage>>& door_frames() {

@@ -13,14 +13,12 @@
 #include "stack/perception/occupancy_histogram.h"
 #include "stack/perception/warp_fuse.h"
 #include "worlds/world_geometry.h"
+#include "tests/support/sim_fixtures.h"
 
 namespace copilot {
 namespace {
 
-const ChairModel& chair() {
-  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
-  return m;
-}
+const ChairModel& chair() { return copilot::testing::test_chair(); }
 
 struct Seen {
   FusedDepth fused;
@@ -31,19 +29,10 @@ struct Seen {
 };
 
 Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::uint64_t frame = 0) {
-  const worlds::WorldGeometry g = worlds::build_world(s);
-  sim::RendererOptions ro;
-  ro.glass_visible = s.glass_returns == worlds::GlassReturns::kNone;
-  sim::DepthRenderer renderer(s, g, &chair(), ro);
-  const Transform3<frame::World, frame::Vehicle> T(rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0),
-                                                   Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0));
-  std::vector<DepthImage> frames(chair().sensors.size());
+  const Transform3<frame::World, frame::Vehicle> T = testing::start_pose(s);
+  const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, frame);
   std::vector<const DepthImage*> ptrs;
-  for (std::size_t k = 0; k < chair().sensors.size(); ++k) {
-    sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset(preset), s.seed);
-    sensor.capture(T, 0.0, frame, frames[k]);
-    ptrs.push_back(&frames[k]);
-  }
+  for (const auto& f : frames) ptrs.push_back(&f);
   Seen seen;
   WarpFuse fuse(chair().sensors);
   fuse.fuse(ptrs, seen.fused);

@@ -1,0 +1,41 @@
+#pragma once
+// Shared test fixtures: the project's chair model, loaded once, and both chair
+// sensors' rendered frames of a scenario.
+
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "sim/render/depth_renderer.h"
+#include "sim/sensor/depth_camera.h"
+#include "stack/core/chair_model.h"
+#include "worlds/world_geometry.h"
+
+namespace copilot::testing {
+
+inline const ChairModel& test_chair() {
+  static const ChairModel m = load_chair_model(COPILOT_SOURCE_DIR "/urdf/copilot_chair.urdf");
+  return m;
+}
+
+// The scenario's chair start pose.
+inline Transform3<frame::World, frame::Vehicle> start_pose(const worlds::Scenario& s) {
+  return {rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0), Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0)};
+}
+
+// One frame per chair sensor (URDF order) of scenario s from chair pose T.
+inline std::vector<DepthImage> render_sensors(const worlds::Scenario& s, const Transform3<frame::World, frame::Vehicle>& T,
+                                              const char* preset = "carmine-1.09", std::uint64_t frame = 0) {
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  sim::RendererOptions ro;
+  ro.glass_visible = s.glass_returns == worlds::GlassReturns::kNone;
+  sim::DepthRenderer renderer(s, g, &test_chair(), ro);
+  std::vector<DepthImage> frames(test_chair().sensors.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    sim::SimulatedDepthSensor sensor(renderer, test_chair().sensors[k], sim::structured_light_preset(preset), s.seed);
+    sensor.capture(T, 0.0, frame, frames[k]);
+  }
+  return frames;
+}
+
+}  // namespace copilot::testing
