@@ -73,6 +73,16 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
       if (arrived || presses_ >= p_.max_presses) {
         if (waiting_since_s_ < 0.0) waiting_since_s_ = t;
         if (t - waiting_since_s_ > p_.give_up_s) gave_up_ = true;
+        // Face the door while waiting: turn on the spot (no forward deflection).
+        const double face = wrap_angle(std::atan2(to.y(), to.x()) - pose.yaw_rad);
+        if (std::abs(face) > 0.15 && !gave_up_) {
+          if (head_array) {
+            want_left = face > 0.0;
+            want_right = face < 0.0;
+          } else {
+            jx = std::clamp(-p_.turn_gain * face, -0.5, 0.5);
+          }
+        }
       } else if (t >= hesitate_until_s_) {
         if (uni(rng_) < user_.hesitation_probability * dt) hesitate_until_s_ = t + 0.3 + 0.7 * uni(rng_);
         if (head_array) {

@@ -18,7 +18,8 @@
 namespace copilot::sim {
 
 struct SimulatedUserParams {
-  double wait_distance_m{1.3};    // the user stops this far in front of the wall (x) if no icon is shown
+  double wait_distance_m{1.6};    // the user stops this far in front of the wall (x) if no icon is shown,
+                                  // and turns on the spot to face the door while waiting
   double cruise_joystick{0.55};   // forward deflection while heading right
   double turn_gain{1.5};          // joystick x per radian of heading error
   double give_up_s{8.0};          // waiting this long without an icon, the user gives up
