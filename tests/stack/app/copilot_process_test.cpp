@@ -6,7 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <sstream>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -134,6 +141,43 @@ TEST(CopilotProcess, PngDepthAndCandumpReplayEndToEnd) {
   EXPECT_GT(demands, 50) << demands << " demands over " << last - first << " s";
   EXPECT_GT(last - first, 1.5);
   EXPECT_TRUE(last_demand_zero) << "the last MOTOR_DEMAND must command zero";
+}
+
+TEST(CopilotProcess, SigtermStopsCleanlyWithTheChairCommandedToZero) {
+  const fs::path depth = record_depth();
+  const fs::path bus_log = record_bus();
+  const fs::path sent = fs::path(::testing::TempDir()) / "copilot_sigterm.log";
+  const fs::path out = fs::path(::testing::TempDir()) / "copilot_sigterm.out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string bin = COPILOT_BINARY_DIR "/stack/app/copilot";
+    const std::string d0 = "png://" + (depth / chair().sensors[0].link).string(), d1 = "png://" + (depth / chair().sensors[1].link).string();
+    const std::string can = "candump://" + bus_log.string();
+    std::freopen(out.c_str(), "w", stdout);
+    execl(bin.c_str(), bin.c_str(), "--depth", d0.c_str(), "--depth", d1.c_str(), "--can", can.c_str(), "--log-can", sent.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // running, mid-recording
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_NE(text.find("commanded to zero"), std::string::npos) << text;
+  EXPECT_EQ(text.find("played out"), std::string::npos) << "the recording ended before the signal; the test proves nothing";
+  bool last_zero = false;
+  for (const auto& rec : bus::read_candump_file(sent.string())) {
+    bus::Decoded d;
+    if (bus::decode(rec.frame, d) != bus::DecodeError::kNone) continue;
+    if (const auto* m = std::get_if<bus::MotorDemand>(&d.message)) last_zero = !m->enable && m->left == 0.0 && m->right == 0.0;
+  }
+  EXPECT_TRUE(last_zero) << "the last MOTOR_DEMAND must command zero";
 }
 
 TEST(CopilotProcess, BadUrisGetOneLineErrorsNamingThem) {
