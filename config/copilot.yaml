@@ -7,7 +7,7 @@ commit_distance_m: 2.5        # keep the committed door this close to it when th
 goal_tolerance_m: 0.05
 
 tracker:
-  min_hits: 3                 # consecutive detections before the door icon shows
+  min_hits: 8                 # detections before the door icon shows (a run of false ones on a cabinet gap is shorter)
   max_misses: 10
 
 costmap:
@@ -27,8 +27,8 @@ velocity:
   acc_mps2: 0.6               # comfort limits on the body velocity
   acc_rps2: 1.2
   pid:
-    kp: 2.0
-    ki: 2.0
+    kp: 0.5                   # low gains: feed-forward does the work, stable with 150 ms of bus delay
+    ki: 0.5
 
 shared_control:
   override_threshold: 0.2     # joystick fraction that takes control back during a traversal

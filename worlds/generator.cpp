@@ -55,7 +55,18 @@ void set_opening_for_clear_width(Scenario& s, double clear) {
   }
 }
 
+// How near the wall the chair may start: a leaf swung out towards it stands up to
+// its own width in front of the wall, and the chair (0.99 m long) must start clear of it.
+double nearest_start(const Scenario& s, double dist_lo) {
+  const bool leaf_out = (s.door.type == DoorType::kHinged || s.door.type == DoorType::kDouble) && s.door.swing == Swing::kOut;
+  if (!leaf_out) return dist_lo;
+  const double leaf = s.door.type == DoorType::kDouble ? 0.5 * s.doorway.width_m : s.doorway.width_m;
+  return std::max(dist_lo, leaf + 0.8);
+}
+
 void random_start(Draw& d, Scenario& s, double dist_lo, double dist_hi, double lateral, double yaw_deg) {
+  dist_lo = nearest_start(s, dist_lo);
+  dist_hi = std::max(dist_hi, dist_lo + 0.5);
   s.chair.x_m = mm(-d.uniform(dist_lo, dist_hi));
   s.chair.y_m = mm(d.uniform(-lateral, lateral));
   s.chair.yaw_deg = tenth(d.uniform(-yaw_deg, yaw_deg));

@@ -12,8 +12,8 @@ namespace copilot {
 class ParamReader;
 
 struct WheelPidParams {
-  double kp{2.0};                  // demand per m/s of speed error
-  double ki{2.0};                  // demand per m of integrated error
+  double kp{0.5};                  // demand per m/s of speed error (low: stable with 150 ms of bus delay round the loop)
+  double ki{0.5};                  // demand per m of integrated error
   double kd{0.0};                  // demand per m/s^2 of error rate
   double feedforward_per_mps{0.46};  // demand per m/s of setpoint (1 / the motors' top speed)
   double static_demand{0.03};      // added in the direction of motion (rolling resistance)

@@ -19,7 +19,7 @@ class ParamReader;
 struct DoorTrackerParams {
   double gate_m{0.25};          // a detection within this of the track's centre is the same door ...
   double gate_yaw_rad{0.26};    // ... and within this of its yaw (15 deg)
-  int min_hits{3};              // consecutive-ish detections before the door is available
+  int min_hits{8};              // detections (no 10 misses in a row between them) before the door is available
   int max_misses{10};           // frames without a detection before the track is dropped
   double gain{0.3};             // weight of a new detection in the filtered pose (0..1]
 };

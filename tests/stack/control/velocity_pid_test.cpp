@@ -1,6 +1,7 @@
 #include "stack/control/velocity_pid.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -24,45 +25,86 @@ struct Step {
   double overshoot{0.0};
   double settle_s{1e9};   // last time outside the 5 % band
   double final_error{0.0};
+  double ripple{0.0};     // peak-to-peak over the last 2 s (a sustained oscillation shows here)
 };
 
-Step step_response(const WheelPidParams& p, double target, double saturate_until_s = 0.0) {
+// delay_s: how late the PID sees the wheel speed (the bus round trip: demand out, encoders back).
+Step step_response(const WheelPidParams& p, double target, double saturate_until_s = 0.0, double delay_s = 0.0) {
   WheelPid pid(p);
   WheelPlant plant;
   Step s;
   const double dt = 0.01;
   double last_out = 0.0;
-  for (int k = 0; k < 500; ++k) {
+  std::vector<double> seen(static_cast<std::size_t>(std::lround(delay_s / dt)) + 1, 0.0);
+  double lo = 1e9, hi = -1e9;
+  for (int k = 0; k < 800; ++k) {
     const double t = k * dt;
-    double demand = pid.step(target, plant.v, dt);
+    double demand = pid.step(target, seen.front(), dt);
     if (t < saturate_until_s) demand = std::min(demand, 0.05);  // the wheel is held back (a kerb)
     plant.step(demand, dt);
+    seen.erase(seen.begin());
+    seen.push_back(plant.v);
     s.overshoot = std::max(s.overshoot, (plant.v - target) / target);
     if (std::abs(plant.v - target) > 0.05 * target) last_out = t + dt;
+    if (k >= 600) {
+      lo = std::min(lo, plant.v);
+      hi = std::max(hi, plant.v);
+    }
   }
   s.settle_s = last_out;
   s.final_error = plant.v - target;
+  s.ripple = hi - lo;
   return s;
 }
 
 TEST(WheelPid, StepResponseWithinStatedOvershootAndSettlingTime) {
-  // Stated: a 0.4 m/s step settles within 5 % in 0.3 s with under 5 % overshoot, no steady error.
+  // Stated: a 0.4 m/s step (the worst case: the controller slews real setpoints) settles within
+  // 5 % in 2 s with under 10 % overshoot and no steady error, with no bus delay ...
   const Step s = step_response({}, 0.4);
-  EXPECT_LT(s.overshoot, 0.05);
-  EXPECT_LT(s.settle_s, 0.3);
+  EXPECT_LT(s.overshoot, 0.10);
+  EXPECT_LT(s.settle_s, 2.0);
   EXPECT_NEAR(s.final_error, 0.0, 0.005);
+  // ... and stays stable with 100 ms round the loop (50 ms CAN latency each way): under 20 %
+  // overshoot, no sustained oscillation.
+  const Step d = step_response({}, 0.4, 0.0, 0.1);
+  EXPECT_LT(d.overshoot, 0.20);
+  EXPECT_LT(d.ripple, 0.01);
+  EXPECT_NEAR(d.final_error, 0.0, 0.005);
+}
+
+TEST(WheelPid, HighGainsOscillateWithBusDelay) {
+  // Why the defaults are low: twice-stiffer gains ring with the same 100 ms delay.
+  WheelPidParams stiff;
+  stiff.kp = 2.0;
+  stiff.ki = 2.0;
+  EXPECT_GT(step_response(stiff, 0.4, 0.0, 0.1).ripple, 0.05);
 }
 
 TEST(WheelPid, AntiWindupAfterSaturation) {
-  // Held back for 1.5 s, then released: without anti-windup the integral would overshoot badly.
-  const Step s = step_response({}, 0.4, 1.5);
-  EXPECT_LT(s.overshoot, 0.15);
-  EXPECT_NEAR(s.final_error, 0.0, 0.005);
-  WheelPidParams no_aw;
-  no_aw.max_integral = 100.0;
-  WheelPid pid(no_aw);
-  for (int k = 0; k < 150; ++k) pid.step(0.4, 0.0, 0.01);
-  EXPECT_LT(std::abs(pid.integral()), 0.4 * 1.5 + 1e-9);  // bounded even with a loose clamp
+  // Asked for more than the motors can give (3 m/s; top speed 2.16) for 2 s, the output sits at
+  // full demand and the integral must not wind up; then asked for 0.4 m/s, the wheel comes down
+  // to it without undershooting far or ringing.
+  for (const double loose : {0.3, 100.0}) {  // the integral clamp, and conditional integration alone
+    WheelPidParams p;
+    p.max_integral = loose;
+    WheelPid pid(p);
+    WheelPlant plant;
+    double integral_at_switch = 0.0, lowest = 1e9, final_v = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      const double target = k < 200 ? 3.0 : 0.4;
+      const double demand = pid.step(target, plant.v, 0.01);
+      if (k < 200) {
+        EXPECT_LE(demand, 1.0);
+      }
+      if (k == 199) integral_at_switch = pid.integral();
+      plant.step(demand, 0.01);
+      if (k >= 200) lowest = std::min(lowest, plant.v);
+      final_v = plant.v;
+    }
+    EXPECT_LT(std::abs(integral_at_switch) * p.ki, 0.05) << "wound up while saturated (clamp " << loose << ")";
+    EXPECT_GT(lowest, 0.4 * 0.75) << "clamp " << loose;  // no reversal, no deep dip
+    EXPECT_NEAR(final_v, 0.4, 0.02) << "clamp " << loose;
+  }
 }
 
 TEST(VelocityController, AccelerationLimitedSetpointAndRelease) {

@@ -24,13 +24,14 @@ DoorDetection seen_from(const Transform2<frame::Odom, frame::Vehicle>& T, const 
 
 TEST(DoorTracker, AvailableOnlyAfterConsistentDetectionsWhileTheChairMoves) {
   DoorTracker tracker;
+  const int n = DoorTrackerParams{}.min_hits;
   Rng rng = rng_for(1, "tracker");
   const Eigen::Vector2d door(2.0, 0.0);
-  for (int k = 0; k < 10; ++k) {
-    const Transform2<frame::Odom, frame::Vehicle> T(0.1 * k, 0.02 * k, 0.03 * k);  // driving towards it, turning
+  for (int k = 0; k < n + 6; ++k) {
+    const Transform2<frame::Odom, frame::Vehicle> T(0.05 * k, 0.01 * k, 0.015 * k);  // driving towards it, turning
     tracker.update(T, seen_from(T, door, 0.01, rng));
     ASSERT_TRUE(tracker.track().has_value());
-    EXPECT_EQ(tracker.available(), k + 1 >= 3) << "frame " << k;
+    EXPECT_EQ(tracker.available(), k + 1 >= n) << "frame " << k;
     EXPECT_EQ(tracker.track()->id, 1u) << "the same door throughout";
   }
   EXPECT_NEAR(tracker.track()->centre_odom_m.x(), 2.0, 0.02);
@@ -49,7 +50,7 @@ TEST(DoorTracker, OneOffDetectionsAreNotOfferedAndOutliersDoNotMoveAnOfferedDoor
     EXPECT_FALSE(tracker.available());
   }
   tracker.reset();
-  for (int k = 0; k < 4; ++k) tracker.update(T, seen_from(T, {2.0, 0.0}, 0.005, rng));
+  for (int k = 0; k < DoorTrackerParams{}.min_hits + 1; ++k) tracker.update(T, seen_from(T, {2.0, 0.0}, 0.005, rng));
   ASSERT_TRUE(tracker.available());
   tracker.update(T, seen_from(T, {3.5, 1.0}, 0.0, rng));  // an outlier far away
   EXPECT_TRUE(tracker.available());
@@ -60,6 +61,7 @@ TEST(DoorTracker, OneOffDetectionsAreNotOfferedAndOutliersDoNotMoveAnOfferedDoor
 TEST(DoorTracker, ALostDoorIsDroppedAfterMaxMisses) {
   DoorTrackerParams p;
   p.max_misses = 3;
+  p.min_hits = 3;
   DoorTracker tracker(p);
   Rng rng = rng_for(3, "tracker");
   const Transform2<frame::Odom, frame::Vehicle> T;
