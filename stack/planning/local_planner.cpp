@@ -63,14 +63,15 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
   VelocityCommand best_cmd;
+  // Each trajectory's end terms first (cheap), then its footprint checks only if it can still
+  // beat the best so far: C_obst >= 0 only adds, so this prunes without changing the choice.
+  std::vector<Transform2<frame::Odom, frame::Vehicle>> poses(static_cast<std::size_t>(max_steps));
   for (int iv = 0; iv < p.v_samples; ++iv) {
     const double v = sample(v_lo, v_hi, iv, p.v_samples);
     for (int iw = 0; iw < p.w_samples; ++iw) {
       const double w = sample(w_lo, w_hi, iw, p.w_samples);
       ++best.evaluated;
       Transform2<frame::Odom, frame::Vehicle> q = pose;
-      double c_obst = 0.0;
-      bool discarded = false;
       const int steps = steps_for(v, w);
       const double dt = p.horizon_s / steps;
       for (int k = 0; k < steps; ++k) {
@@ -78,15 +79,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
         const double mid = q.yaw_rad + 0.5 * w * dt;
         q.translation_m += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
         q.yaw_rad = wrap_angle(q.yaw_rad + w * dt);
-        c_obst = std::max(c_obst, costmap.footprint_cost(q));
-        if (c_obst > p.c_max) {
-          discarded = true;
-          break;
-        }
-      }
-      if (discarded) {
-        ++best.discarded;
-        continue;
+        poses[static_cast<std::size_t>(k)] = q;
       }
       const Eigen::Vector2d e = q.translation_m;
       const double remaining = path.remaining_m(e);
@@ -97,8 +90,35 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       const Eigen::Vector2d carrot = path.centre_m + (path.past_sill_m(e) + ahead) * path.normal;
       const Eigen::Vector2d to_carrot = carrot - e;
       const double heading_err = std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - q.yaw_rad));
-      const double c = p.w_obst * c_obst + p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral) +
-                       p.w_heading * heading_err;
+      const auto total = [&](double c_obst) {
+        return p.w_obst * c_obst + p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral) + p.w_heading * heading_err;
+      };
+      if (total(0.0) >= best.cost) {
+        ++best.pruned;
+        continue;
+      }
+      double c_obst = 0.0;
+      bool discarded = false, pruned = false;
+      for (int k = 0; k < steps; ++k) {
+        c_obst = std::max(c_obst, costmap.footprint_cost(poses[static_cast<std::size_t>(k)]));
+        if (c_obst > p.c_max) {
+          discarded = true;
+          break;
+        }
+        if (total(c_obst) >= best.cost) {
+          pruned = true;
+          break;
+        }
+      }
+      if (discarded) {
+        ++best.discarded;
+        continue;
+      }
+      if (pruned) {
+        ++best.pruned;
+        continue;
+      }
+      const double c = total(c_obst);
       if (c < best.cost) {
         best.cost = c;
         best.obstacle_cost = c_obst;
