@@ -50,8 +50,9 @@ ProcessRun run(const std::string& args) {
 }
 
 // Records 2 s of both sensors looking at a 90 cm doorway from 2 m, at 30 Hz.
-fs::path record_depth() {
-  const fs::path root = fs::path(::testing::TempDir()) / "copilot_png";
+// Each test records into its own folder (ctest runs them in parallel).
+fs::path record_depth(const std::string& name) {
+  const fs::path root = fs::path(::testing::TempDir()) / ("copilot_png_" + name);
   fs::remove_all(root);
   worlds::Scenario s;
   s.seed = 9;
@@ -81,8 +82,8 @@ fs::path record_depth() {
 
 // 2 s of the chair bus: encoders (the chair stands still) and a centred joystick at
 // 100 Hz; the CoPilot button pressed at 1.2 s.
-fs::path record_bus() {
-  const fs::path path = fs::path(::testing::TempDir()) / "copilot_bus.log";
+fs::path record_bus(const std::string& name) {
+  const fs::path path = fs::path(::testing::TempDir()) / ("copilot_bus_" + name + ".log");
   std::ofstream out(path);
   bus::CandumpWriter w(out);
   bus::FrameEncoder enc;
@@ -99,8 +100,8 @@ fs::path record_bus() {
 }
 
 TEST(CopilotProcess, PngDepthAndCandumpReplayEndToEnd) {
-  const fs::path depth = record_depth();
-  const fs::path bus_log = record_bus();
+  const fs::path depth = record_depth("e2e");
+  const fs::path bus_log = record_bus("e2e");
   const fs::path sent = fs::path(::testing::TempDir()) / "copilot_sent.log";
   std::string args;
   for (const auto& s : chair().sensors) args += " --depth png://" + (depth / s.link).string();
@@ -144,8 +145,8 @@ TEST(CopilotProcess, PngDepthAndCandumpReplayEndToEnd) {
 }
 
 TEST(CopilotProcess, SigtermStopsCleanlyWithTheChairCommandedToZero) {
-  const fs::path depth = record_depth();
-  const fs::path bus_log = record_bus();
+  const fs::path depth = record_depth("sigterm");
+  const fs::path bus_log = record_bus("sigterm");
   const fs::path sent = fs::path(::testing::TempDir()) / "copilot_sigterm.log";
   const fs::path out = fs::path(::testing::TempDir()) / "copilot_sigterm.out";
   const pid_t pid = fork();
