@@ -51,8 +51,8 @@ ProcessRun run(const std::string& args) {
 
 // Records 2 s of both sensors looking at a 90 cm doorway from 2 m, at 30 Hz.
 // Each test records into its own folder (ctest runs them in parallel).
-fs::path record_depth(const std::string& name) {
-  const fs::path root = fs::path(::testing::TempDir()) / ("copilot_png_" + name);
+fs::path record_depth(const std::string& label) {
+  const fs::path root = fs::path(::testing::TempDir()) / ("copilot_png_" + label);
   fs::remove_all(root);
   worlds::Scenario s;
   s.seed = 9;
