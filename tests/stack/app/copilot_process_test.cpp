@@ -49,7 +49,8 @@ ProcessRun run(const std::string& args) {
   return r;
 }
 
-// Records 2 s of both sensors looking at a 90 cm doorway from 2 m, at 30 Hz.
+// Records 3 s of both sensors looking at a 90 cm doorway from 2 m, at 20 Hz (slow enough for a
+// sanitizer build to keep up in real time).
 // Each test records into its own folder (ctest runs them in parallel).
 fs::path record_depth(const std::string& label) {
   const fs::path root = fs::path(::testing::TempDir()) / ("copilot_png_" + label);
@@ -70,28 +71,28 @@ fs::path record_depth(const std::string& label) {
     sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset("carmine-1.09"), s.seed);
     for (int f = 0; f < 60; ++f) {
       DepthImage img;
-      sensor.capture(T, f / 30.0, static_cast<std::uint64_t>(f), img);
+      sensor.capture(T, f / 20.0, static_cast<std::uint64_t>(f), img);
       char name[32];
       std::snprintf(name, sizeof name, "%06d.png", f);
       write_depth_png(img, (dir / name).string());
-      stamps << name << ' ' << f / 30.0 << '\n';
+      stamps << name << ' ' << f / 20.0 << '\n';
     }
   }
   return root;
 }
 
-// 2 s of the chair bus: encoders (the chair stands still) and a centred joystick at
-// 100 Hz; the CoPilot button pressed at 1.2 s.
+// 4 s of the chair bus: encoders (the chair stands still) and a centred joystick at
+// 100 Hz; the CoPilot button pressed at 2.2 s (the door is offered after 8 fused frames).
 fs::path record_bus(const std::string& name) {
   const fs::path path = fs::path(::testing::TempDir()) / ("copilot_bus_" + name + ".log");
   std::ofstream out(path);
   bus::CandumpWriter w(out);
   bus::FrameEncoder enc;
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < 400; ++i) {
     const double t = 100.0 + 0.01 * i;
     w.write(t, enc.encode(bus::Encoders{500, 500}));
     w.write(t, enc.encode(bus::Joystick{0, 0}));
-    if (i == 120) {
+    if (i == 220) {
       w.write(t, enc.encode(bus::InputEvent{bus::InputId::kTraverseButton, true, bus::DriveMode::kJoystick}));
       w.write(t, enc.encode(bus::InputEvent{bus::InputId::kTraverseButton, false, bus::DriveMode::kJoystick}));
     }
