@@ -124,8 +124,9 @@ int main(int argc, char** argv) {
           bench::print_summary(part, key + "=" + value);
           curve.points.push_back({value, part});
           for (auto& j : bench::read_results((fs::path(ro.out_dir) / "results.jsonl").string())) {
-            j["record"] = key + "=" + value + "/" + j.value("record", "");
-            if (j["record"] == key + "=" + value + "/") j["record"] = "";
+            // Records are relative to each value's folder; the sweep's report sits one level up.
+            const std::string record = j.value("record", "");
+            if (!record.empty()) j["record"] = key + "=" + value + "/" + record;
             all.push_back(std::move(j));
           }
         }

@@ -332,8 +332,6 @@ Summary run_regression(const RunOptions& o, const ChairModel& chair) {
       for (std::size_t k = static_cast<std::size_t>(w); k < todo.size(); k += static_cast<std::size_t>(jobs)) mine.push_back(todo[k]);
       const fs::path part = dir / part_name(o.shard_index, w);
       parts.push_back(part);
-      const std::size_t before = count_lines(part);
-      (void)before;
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("fork failed");
       if (pid == 0) worker(o, chair, mine, part);

@@ -131,11 +131,11 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
     newest = std::max(newest, img->stamp_s);
   }
   if (!any) return;
-  std::vector<const DepthImage*> use(latest_.size(), nullptr);
+  fuse_inputs_.assign(latest_.size(), nullptr);  // no allocation after the first frame
   for (std::size_t k = 0; k < latest_.size(); ++k) {
-    if (have_[k] && newest - latest_[k].stamp_s <= config_.frame_max_age_s) use[k] = &latest_[k];
+    if (have_[k] && newest - latest_[k].stamp_s <= config_.frame_max_age_s) fuse_inputs_[k] = &latest_[k];
   }
-  fuse_.fuse(use, fused_);
+  fuse_.fuse(fuse_inputs_, fused_);
   ++status_.frames_fused;
   sensors_t_ = t_s;
 

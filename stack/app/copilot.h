@@ -118,6 +118,7 @@ class Copilot {
 
   std::vector<DepthImage> latest_;        // per sensor: the newest frame (corrected)
   std::vector<bool> have_;
+  std::vector<const DepthImage*> fuse_inputs_;  // the frames fresh enough to fuse
   double joystick_x_{0}, joystick_y_{0}, joystick_t_{-1e9};
   bool head_array_mode_{false};
   bool pads_[3]{false, false, false};     // back, left, right
