@@ -53,31 +53,11 @@ struct PendingFrame {
   DepthImage image;
 };
 
-// The fused image I_D in false colour with the detected door's jambs drawn.
+// The fused image I_D with the last detected door's jambs drawn.
 void write_fused_snapshot(const Copilot& stack, const std::string& path) {
-  const FusedDepth& d = stack.fused();
-  if (d.width <= 0) return;
-  cv::Mat grey(d.height, d.width, CV_8U, cv::Scalar(0));
-  for (int v = 0; v < d.height; ++v) {
-    for (int u = 0; u < d.width; ++u) {
-      const float x = d.at(u, v);
-      if (x > 0.0f) grey.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(std::clamp(255.0f - 50.0f * x, 1.0f, 255.0f));
-    }
-  }
-  cv::Mat colour;
-  cv::applyColorMap(grey, colour, cv::COLORMAP_JET);
-  colour.setTo(cv::Scalar(0, 0, 0), grey == 0);
-  if (const auto& det = stack.status().last_detection) {
-    for (const Eigen::Vector2d& j : {det->left_m, det->right_m}) {
-      const Eigen::Vector2d pF = j - d.origin_vehicle_m.head<2>();
-      const double u = d.column_of(pF.x(), pF.y());
-      if (u >= 0 && u < d.width) {
-        cv::line(colour, {static_cast<int>(u), 0}, {static_cast<int>(u), d.height - 1}, cv::Scalar(255, 255, 255), 2);
-      }
-    }
-  }
-  cv::resize(colour, colour, {}, 2.0, 2.0, cv::INTER_NEAREST);
-  if (!cv::imwrite(path, colour)) throw std::runtime_error(path + ": cannot write PNG");
+  std::vector<Eigen::Vector2d> jambs;
+  if (const auto& det = stack.status().last_detection) jambs = {det->left_m, det->right_m};
+  write_fused_image(stack.fused(), jambs, path);
 }
 
 // Top-down picture: the world, the driven path, the costmap's occupied cells, the final footprint.

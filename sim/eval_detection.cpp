@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "sim/render/depth_renderer.h"
+#include "sim/top_down_view.h"
 #include "sim/sensor/depth_camera.h"
 #include "stack/perception/door_validation.h"
 #include "stack/perception/feature_detector.h"
@@ -25,6 +26,61 @@ double median_abs(std::vector<double> v) {
   for (auto& x : v) x = std::abs(x);
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
+}
+
+const char* rejection_name(DoorRejection r) {
+  static constexpr const char* kWhy[] = {"door", "narrow", "wide", "yaw", "blocked", "no wall"};
+  return kWhy[static_cast<int>(r)];
+}
+
+// The pose seen from above (path.png) and I_D with the candidates' jambs (path_fused.png): the world, the chair, every column's boundary
+// (orange), and each opening found (green if it validated, red otherwise).
+void draw_pose(const worlds::Scenario& s, const worlds::WorldGeometry& g, const ChairModel& chair,
+               const Transform2<frame::World, frame::Vehicle>& T, const FusedDepth& fused,
+               const std::vector<ColumnBoundary>& columns, const std::vector<DoorCandidate>& candidates,
+               const std::string& path, const PoseResult& r) {
+  TopDownView view(TopDownView::region_for(s, g), 120.0);
+  view.draw_world(s, g);
+  view.draw_polygon(footprint_at(chair.footprint, T.translation_m.x(), T.translation_m.y(), T.yaw_rad),
+                    {90, 140, 220}, {30, 60, 160}, 0.5);
+  const Eigen::Vector2d origin = fused.origin_vehicle_m.head<2>();
+  for (const int u : {0, fused.width - 1}) {  // the fused view's edges, out to 4 m
+    const Eigen::Vector2d far(4.0, fused.y_at(u, 4.0));
+    view.draw_path({T * origin, T * (far + origin)}, {150, 150, 220}, 1);
+  }
+  std::vector<Eigen::Vector2d> run;
+  const auto flush = [&] {
+    if (run.size() > 1) view.draw_path(run, {245, 140, 0}, 2);
+    run.clear();
+  };
+  for (const ColumnBoundary& b : columns) {
+    if (!b.valid) {
+      flush();
+      continue;
+    }
+    run.push_back(T * (Eigen::Vector2d(b.x_m, b.y_m) + origin));
+  }
+  flush();
+  for (const DoorCandidate& c : candidates) {
+    const bool ok = c.rejection == DoorRejection::kNone;
+    const Rgb colour = ok ? Rgb{20, 170, 40} : Rgb{210, 30, 30};
+    view.draw_path({T * c.door.left_m, T * c.door.right_m}, colour, 3);
+    char label[48];
+    std::snprintf(label, sizeof label, "%s %.2f m", rejection_name(c.rejection), c.door.width_m);
+    view.draw_marker(T * c.door.centre_m, colour, label);
+  }
+  char caption[160];
+  std::snprintf(caption, sizeof caption, "%s  %.2f m out, door normal %+.0f deg off the heading: %s", s.name.c_str(),
+                r.distance_m, r.relative_yaw_rad * 180.0 / std::numbers::pi,
+                r.correct ? "found" : (r.detected ? "wrong opening" : "missed"));
+  view.caption(caption);
+  view.write_png(path + ".png");
+  std::vector<Eigen::Vector2d> jambs;
+  for (const DoorCandidate& c : candidates) {
+    jambs.push_back(c.door.left_m);
+    jambs.push_back(c.door.right_m);
+  }
+  write_fused_image(fused, jambs, path + "_fused.png");
 }
 
 }  // namespace
@@ -108,10 +164,9 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
       r.expected = positive;
       r.detected = door.has_value();
       if (!door) {
-        static constexpr const char* kWhy[] = {"", "narrow", "wide", "yaw", "blocked", "no wall"};
         for (const auto& c : candidates) {
           char buf[48];
-          std::snprintf(buf, sizeof buf, "%s%s %.3f m", r.why.empty() ? "" : ", ", kWhy[static_cast<int>(c.rejection)],
+          std::snprintf(buf, sizeof buf, "%s%s %.3f m", r.why.empty() ? "" : ", ", rejection_name(c.rejection),
                         c.door.width_m);
           r.why += buf;
         }
@@ -123,6 +178,14 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
         r.correct = positive && r.centre_error_m < params.match_m;
         r.width_error_m = door->width_m - s.clear_width_m();
         r.yaw_error_rad = wrap_angle(door->yaw_rad + T2.yaw_rad);
+      }
+      const bool missed = (positive && r.in_range && r.visible && !r.correct) || (!positive && r.detected) ||
+                          (r.correct && (std::abs(r.width_error_m) > params.picture_error_m || r.centre_error_m > params.picture_error_m ||
+                                         std::abs(r.yaw_error_rad) > 5.0 * std::numbers::pi / 180.0));
+      if (missed && !params.pictures_dir.empty()) {
+        if (params.detector == Detector::kFeatures) occupancy_histogram(fused, hp, floor_z, columns);
+        draw_pose(s, g, chair, T2, fused, columns, candidates,
+                  params.pictures_dir + "/" + s.name + "_" + std::to_string(frame - 1), r);
       }
       results.push_back(r);
     }
@@ -165,7 +228,9 @@ void write_eval_json(std::ostream& o, const EvalSummary& s, const std::vector<Po
     << ",\n  \"median_yaw_error_deg\": " << s.median_yaw_error_rad * 180.0 / std::numbers::pi << ",\n  \"results\": [\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
-    o << "    {\"scenario\": \"" << r.scenario << "\", \"distance_m\": " << r.distance_m << ", \"visible\": " << (r.visible ? "true" : "false") << ", \"expected\": "
+    o << "    {\"scenario\": \"" << r.scenario << "\", \"distance_m\": " << r.distance_m << ", \"in_range\": " << (r.in_range ? "true" : "false")
+      << ", \"relative_yaw_deg\": " << r.relative_yaw_rad * 180.0 / std::numbers::pi
+      << ", \"visible\": " << (r.visible ? "true" : "false") << ", \"expected\": "
       << (r.expected ? "true" : "false") << ", \"detected\": " << (r.detected ? "true" : "false")
       << ", \"correct\": " << (r.correct ? "true" : "false") << ", \"width_error_m\": " << r.width_error_m
       << ", \"centre_error_m\": " << r.centre_error_m << ", \"yaw_error_deg\": "

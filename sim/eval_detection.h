@@ -26,6 +26,10 @@ struct EvalDetectionParams {
   double max_distance_m{3.0};
   double match_m{0.3};         // a detection this close to the true opening is the right door
   StructuredLightParams sensor;
+  // If set, a top-down picture of every missed or wrong pose goes here: the world, the chair,
+  // each column's boundary, and every opening found with why it was rejected.
+  std::string pictures_dir;
+  double picture_error_m{0.05};  // ... and of every found door whose width or centre is off by more than this, or yaw by 5 deg
 };
 
 struct PoseResult {

@@ -160,4 +160,28 @@ Polygon2 footprint_at(const Polygon2& footprint, double x_m, double y_m, double 
   return footprint.transformed(Transform2<frame::World, frame::Vehicle>(x_m, y_m, yaw_rad));
 }
 
+void write_fused_image(const FusedDepth& d, const std::vector<Eigen::Vector2d>& jambs_vehicle, const std::string& path) {
+  if (d.width <= 0) return;
+  cv::Mat grey(d.height, d.width, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < d.height; ++v) {
+    for (int u = 0; u < d.width; ++u) {
+      const float x = d.at(u, v);
+      if (x > 0.0f) grey.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(std::clamp(255.0f - 50.0f * x, 1.0f, 255.0f));
+    }
+  }
+  cv::Mat colour;
+  cv::applyColorMap(grey, colour, cv::COLORMAP_JET);
+  colour.setTo(cv::Scalar(0, 0, 0), grey == 0);
+  for (const Eigen::Vector2d& j : jambs_vehicle) {
+    const Eigen::Vector2d pF = j - d.origin_vehicle_m.head<2>();
+    if (pF.x() <= 0.0) continue;
+    const double u = d.column_of(pF.x(), pF.y());
+    if (u >= 0 && u < d.width) {
+      cv::line(colour, {static_cast<int>(u), 0}, {static_cast<int>(u), d.height - 1}, cv::Scalar(255, 255, 255), 2);
+    }
+  }
+  cv::resize(colour, colour, {}, 2.0, 2.0, cv::INTER_NEAREST);
+  if (!cv::imwrite(path, colour)) throw std::runtime_error(path + ": cannot write PNG");
+}
+
 }  // namespace copilot::sim

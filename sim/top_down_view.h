@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "stack/core/polygon.h"
+#include "stack/perception/warp_fuse.h"
 #include "worlds/scenario.h"
 #include "worlds/world_geometry.h"
 
@@ -44,6 +45,12 @@ class TopDownView {
   struct Canvas;
   std::unique_ptr<Canvas> canvas_;
 };
+
+// I_D in false colour (near red, far blue, black where nothing was seen), doubled in size, with a white
+// column through each jamb (vehicle frame) that falls inside it. Nothing is written for an empty image;
+// throws std::runtime_error naming the path if it cannot be written.
+void write_fused_image(const FusedDepth& fused, const std::vector<Eigen::Vector2d>& jambs_vehicle,
+                       const std::string& path);
 
 // The chair footprint at (x, y, yaw) in the world.
 Polygon2 footprint_at(const Polygon2& footprint_vehicle, double x_m, double y_m, double yaw_rad);

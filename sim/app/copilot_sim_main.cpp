@@ -248,9 +248,15 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
 }
 
 int cmd_eval_detection(const std::string& dir, const std::string& detector, const std::string& json_path,
-                       const std::string& urdf, const sim::StructuredLightParams& params) {
+                       const std::string& pictures_dir, const std::string& urdf, const sim::StructuredLightParams& params) {
   sim::EvalDetectionParams ep;
   ep.detector = sim::parse_detector(detector, "--detector");
+  if (!pictures_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(pictures_dir, ec);
+    if (ec) throw std::runtime_error("--pictures " + pictures_dir + ": cannot create the folder: " + ec.message());
+    ep.pictures_dir = pictures_dir;
+  }
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
@@ -382,11 +388,12 @@ int main(int argc, char** argv) {
 
   std::string scenarios_dir;
   std::string detector = "histogram";
-  std::string json_path;
+  std::string json_path, pictures_dir;
   auto* eval = app.add_subcommand("eval-detection", "score the stack's door detection on rendered scenarios: recall, false positives, errors");
   eval->add_option("--scenarios", scenarios_dir, "folder of scenario YAMLs (copilot-sim generate)")->required()->check(CLI::ExistingDirectory);
   eval->add_option("--detector", detector, "boundary detector: histogram (occupancy histogram, §4.3.2) or features (depth edges + Harris, §4.3.1)")->capture_default_str();
   eval->add_option("--json", json_path, "write the summary and every pose's result as JSON");
+  eval->add_option("--pictures", pictures_dir, "draw every missed or wrong pose, and every door found more than 5 cm off in width or centre or 5 deg in yaw, here (PNG): from above (world, chair, column boundaries, openings and why each was rejected) and the fused image");
   eval->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
   eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
 
@@ -414,7 +421,7 @@ int main(int argc, char** argv) {
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);
-    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, urdf, sensor_params(preset, "", ""));
+    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, pictures_dir, urdf, sensor_params(preset, "", ""));
     if (*render) return cmd_render(scenario, sensor, time_s, out_dir, urdf, sensor_params(preset, sensor_config, distortion), frame);
     if (*wall) {
       return cmd_wall_capture(sensor, depths, tilt_deg, frames, out_dir, urdf, sensor_params(preset, sensor_config, distortion),

@@ -23,6 +23,7 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("thin_obstacle_lead_m", p.thin_obstacle_lead_m);
   r.field("max_wall_angle_rad", p.max_wall_angle_rad);
   r.field("edge_columns", p.edge_columns);
+  r.field("corridor_margin_m", p.corridor_margin_m);
   r.ensure(p.min_width_m > 0.0 && p.min_width_m < p.max_width_m, "max_width_m", "must exceed min_width_m > 0");
   r.ensure(p.max_yaw_rad > 0.0 && p.max_yaw_rad < 1.58, "max_yaw_rad", "must be in (0, pi/2)");
   r.ensure(p.min_free_fraction >= 0.0 && p.min_free_fraction <= 1.0, "min_free_fraction", "must be in [0, 1]");
@@ -107,9 +108,16 @@ std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, c
             break;
           }
         }
-        ++total;
         // Past the sill by free_depth_m along the door normal, measured along the ray's forward axis.
         const double needed = sill.x() + p.free_depth_m * door.normal.x();
+        if (nearest <= needed) {
+          // What stops the ray blocks the passage only if it stands in it, between the jambs: a reveal
+          // or a leaf at its hinge, seen through the opening's edge columns, stands beside it.
+          const double along = (Eigen::Vector2d(nearest, d.y_at(u, nearest)) - g.left_m).dot(g.right_m - g.left_m) /
+                           (door.width_m * door.width_m);
+          if (along <= p.corridor_margin_m / door.width_m || along >= 1.0 - p.corridor_margin_m / door.width_m) continue;
+        }
+        ++total;
         free += nearest > needed ? 1 : 0;
         if (u > g.left_column + margin && u < g.right_column - margin) {
           ++middle;

@@ -28,6 +28,7 @@ struct DoorValidationParams {
   // A thin structure across the opening (a table top): in-band returns inside the free
   // space in this share of the opening's middle columns (the edges have flying pixels).
   double thin_obstacle_fraction{0.3};
+  double corridor_margin_m{0.03};      // a ray stopped this close beside a jamb's line (a reveal) neither frees nor blocks
   double edge_margin_fraction{0.15};   // of the opening's columns on each side left out of that test
   double thin_obstacle_lead_m{0.15};   // ... counted from this far in front of the sill line (a table's top
                                        // overhangs its legs; a door's opening has nothing there below the header)

@@ -306,7 +306,7 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       g.right_m = r.xy;
       g.left_wall_dir = wall_direction(cols, l.column, -1, l.xy, p.wall_run_m);
       g.right_wall_dir = wall_direction(cols, r.column, +1, r.xy, p.wall_run_m);
-      narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m);
+      narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, HistogramParams{}.front_from_m);
       out_.gaps.push_back(g);
       out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));
       break;  // the first right jamb closes the opening

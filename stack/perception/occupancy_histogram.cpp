@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include <Eigen/Eigenvalues>
 
 #include "stack/core/yaml_params.h"
 
@@ -13,6 +16,7 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("depth_tolerance_m", p.depth_tolerance_m);
   r.field("depth_tolerance_k", p.depth_tolerance_k);
   r.field("min_height_m", p.min_height_m);
+  r.field("min_visible_fraction", p.min_visible_fraction);
   r.field("max_range_m", p.max_range_m);
   r.field("jump_m", p.jump_m);
   r.field("jamb_columns", p.jamb_columns);
@@ -20,11 +24,20 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("wall_run_m", p.wall_run_m);
   r.field("passage_from_m", p.passage_from_m);
   r.field("passage_depth_m", p.passage_depth_m);
+  r.field("front_from_m", p.front_from_m);
+  r.field("door_line_run_m", p.door_line_run_m);
+  r.field("door_line_tolerance_m", p.door_line_tolerance_m);
+  r.field("door_line_tolerance_k", p.door_line_tolerance_k);
+  r.field("door_line_min_inliers", p.door_line_min_inliers);
+  r.field("door_line_min_run_m", p.door_line_min_run_m);
+  r.ensure(p.door_line_min_inliers >= 2, "door_line_min_inliers", "must be at least 2");
+  r.ensure(p.door_line_tolerance_m > 0.0, "door_line_tolerance_m", "must be positive");
   r.ensure(p.passage_from_m < p.passage_depth_m, "passage_depth_m", "must exceed passage_from_m");
   r.ensure(p.jamb_skip_columns >= 0 && p.jamb_skip_columns <= 50, "jamb_skip_columns", "must be in 0..50");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
   r.ensure(p.floor_height_m < p.ceiling_height_m, "ceiling_height_m", "must exceed floor_height_m");
   r.ensure(p.min_height_m > 0.0, "min_height_m", "must be positive");
+  r.ensure(p.min_visible_fraction > 0.0 && p.min_visible_fraction <= 1.0, "min_visible_fraction", "must be in (0, 1]");
   r.ensure(p.jump_m > 0.0, "jump_m", "must be positive");
 }
 
@@ -52,7 +65,10 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
     for (const float x : column) {
       if (std::abs(x - median) < tol) height += x / d.fy_px;  // one pixel's metric height at its depth
     }
-    if (height < p.min_height_m) continue;
+    // The floor-to-ceiling band I_D's rows cover at the median depth.
+    const double top = std::min(p.ceiling_height_m, d.z_at(0, median) - floor_z_F);
+    const double bottom = std::max(p.floor_height_m, d.z_at(d.height - 1, median) - floor_z_F);
+    if (height < std::min(p.min_height_m, p.min_visible_fraction * (top - bottom))) continue;
     ColumnBoundary& b = out[static_cast<std::size_t>(u)];
     b.valid = true;
     b.x_m = median;
@@ -62,7 +78,8 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
   }
 }
 
-void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c, double from_m, double depth_m) {
+void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c, double from_m, double depth_m,
+                             double front_m) {
   const Eigen::Vector2d L = g.left_m;
   const Eigen::Vector2d across = g.right_m - L;
   const double width = across.norm();
@@ -77,7 +94,15 @@ void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c
     if (!b.valid) continue;
     const Eigen::Vector2d p = Eigen::Vector2d(b.x_m, b.y_m) - L;
     const double s = p.dot(normal);
-    if (s < from_m || s > depth_m) continue;
+    const bool passage = s >= from_m && s <= depth_m;
+    const bool in_front = s <= -front_m && s >= -depth_m;
+    if (!passage && !in_front) continue;
+    // A surface, not a flying pixel at a jamb's edge: a neighbouring column sees it too.
+    const auto near = [&](int k) {
+      const ColumnBoundary& o = c[static_cast<std::size_t>(k)];
+      return o.valid && (Eigen::Vector2d(o.x_m, o.y_m) - Eigen::Vector2d(b.x_m, b.y_m)).norm() < 0.05;
+    };
+    if (!near(u - 1) && !near(u + 1)) continue;
     const double t = p.dot(along) / width;
     if (t < 0.5 && t > left_t) {
       left_t = t;
@@ -91,6 +116,140 @@ void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c
   g.right_m = L + right_t * across;
   g.left_column = std::max(left_col, g.left_column);
   g.right_column = std::min(right_col, g.right_column);
+}
+
+bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, const HistogramParams& p) {
+  struct Sample {
+    int column;
+    int side;  // 0 left of the opening, 1 right
+    Eigen::Vector2d xy;
+  };
+  std::vector<Sample> pts;
+  const long n = static_cast<long>(c.size());
+  const int edges[2] = {g.left_column, g.right_column};
+  for (int side = 0; side < 2; ++side) {
+    const int step = side == 0 ? -1 : +1;
+    const Eigen::Vector2d from(c[static_cast<std::size_t>(edges[side])].x_m, c[static_cast<std::size_t>(edges[side])].y_m);
+    for (long k = edges[side]; k >= 0 && k < n; k += step) {
+      const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
+      if (!b.valid) continue;
+      const Eigen::Vector2d xy(b.x_m, b.y_m);
+      if ((xy - from).norm() > p.door_line_run_m) break;
+      pts.push_back({static_cast<int>(k), side, xy});
+    }
+  }
+  if (static_cast<int>(pts.size()) < p.door_line_min_inliers) return false;
+  const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.door_line_tolerance_m + p.door_line_tolerance_k * xy.x(); };
+  // A line's support: on each side, the inliers of its longest run along the boundaries (two
+  // outliers in a row end a run), if that run is at least door_line_min_run_m long. A wall is such a
+  // run; a line that merely crosses a leaf or clutter picks up a few centimetres of it. `member`
+  // (optional) marks the supporting points.
+  const auto support = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& normal, std::vector<char>* member) {
+    int total = 0;
+    for (int side = 0; side < 2; ++side) {
+      std::size_t run_begin = 0, best_begin = 0, best_end = 0;
+      int run = 0, best_run = 0, misses = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Sample& s = pts[i];
+        if (s.side != side) continue;
+        if (std::abs((s.xy - a).dot(normal)) < tolerance(s.xy)) {
+          if (run == 0) run_begin = i;
+          ++run;
+          misses = 0;
+          if (run > best_run && (s.xy - pts[run_begin].xy).norm() >= p.door_line_min_run_m) {
+            best_run = run;
+            best_begin = run_begin;
+            best_end = i + 1;
+          }
+        } else if (++misses > 2) {
+          run = 0;
+          misses = 0;
+        }
+      }
+      total += best_run;
+      if (member) {
+        for (std::size_t i = best_begin; i < best_end; ++i) {
+          (*member)[i] = std::abs((pts[i].xy - a).dot(normal)) < tolerance(pts[i].xy) ? 1 : 0;
+        }
+      }
+    }
+    return total;
+  };
+  // RANSAC over a fixed, spread set of pairs (deterministic: the same frame gives the same line).
+  const std::size_t m = pts.size();
+  int best = 0;
+  Eigen::Vector2d best_a = Eigen::Vector2d::Zero(), best_normal = Eigen::Vector2d::UnitX();
+  std::uint32_t state = 0x9e3779b9u;
+  const auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<std::size_t>(state >> 8) % m;
+  };
+  for (int trial = 0; trial < 64; ++trial) {
+    const Eigen::Vector2d& a = pts[next()].xy;
+    const Eigen::Vector2d& b = pts[next()].xy;
+    const Eigen::Vector2d along = b - a;
+    if (along.norm() < 0.2) continue;
+    const Eigen::Vector2d normal = Eigen::Vector2d(-along.y(), along.x()).normalized();
+    if (std::abs(normal.x()) < 0.5) continue;  // a leaf or a side wall seen along its length is no door line
+    const int score = support(a, normal, nullptr);
+    if (score > best) {
+      best = score;
+      best_a = a;
+      best_normal = normal;
+    }
+  }
+  if (best < p.door_line_min_inliers) return false;
+  // Least squares on the supporting points, three times over: their centroid and principal direction.
+  Eigen::Vector2d mean = best_a, normal = best_normal;
+  std::vector<char> member(pts.size());
+  for (int round = 0; round < 3; ++round) {
+    std::fill(member.begin(), member.end(), 0);
+    support(mean, normal, &member);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int k = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!member[i]) continue;
+      sum += pts[i].xy;
+      ++k;
+    }
+    if (k < p.door_line_min_inliers) return false;
+    const Eigen::Vector2d centroid = sum / k;
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (member[i]) cov += (pts[i].xy - centroid) * (pts[i].xy - centroid).transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    const Eigen::Vector2d along = eig.eigenvectors().col(1);
+    mean = centroid;
+    normal = Eigen::Vector2d(-along.y(), along.x());
+    if (normal.x() < 0.0) normal = -normal;
+  }
+  if (normal.x() < 0.5) return false;  // more than 60 deg from facing the chair: a side wall, not the door's
+  // Each side's jamb: its first inlier from the opening outward, or its edge ray on the line.
+  Eigen::Vector2d jamb[2];
+  int column[2] = {g.left_column, g.right_column};
+  for (int side = 0; side < 2; ++side) {
+    bool found = false;
+    for (const Sample& s : pts) {  // in walking order per side
+      if (s.side != side || std::abs((s.xy - mean).dot(normal)) >= tolerance(s.xy)) continue;
+      jamb[side] = s.xy - (s.xy - mean).dot(normal) * normal;
+      column[side] = s.column;
+      found = true;
+      break;
+    }
+    if (!found) {
+      // The edge column's boundary, moved onto the line along its normal: a reveal seen at an angle, or
+      // a leaf at its hinge, runs along the door normal from the jamb.
+      const ColumnBoundary& e = c[static_cast<std::size_t>(column[side])];
+      const Eigen::Vector2d xy(e.x_m, e.y_m);
+      jamb[side] = xy - (xy - mean).dot(normal) * normal;
+    }
+  }
+  g.left_m = jamb[0];
+  g.right_m = jamb[1];
+  g.left_column = column[0];
+  g.right_column = column[1];
+  return true;
 }
 
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, int step, const Eigen::Vector2d& from,
@@ -142,10 +301,15 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       return Eigen::Vector2d(x, c[edge].y_m);
     };
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
+    refine_to_door_line(gap, c, p);
     gap.left_wall_dir = wall_direction(c, static_cast<int>(left), -1, gap.left_m, p.wall_run_m);
     gap.right_wall_dir = wall_direction(c, static_cast<int>(right), +1, gap.right_m, p.wall_run_m);
-    narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m);
-    gaps.push_back(gap);
+    narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
+    // Gaps beside one door (holes in a leaf's sparse returns) can settle on the same jambs.
+    const bool repeated = std::any_of(gaps.begin(), gaps.end(), [&](const DoorwayGap& o) {
+      return o.left_column == gap.left_column && o.right_column == gap.right_column;
+    });
+    if (!repeated) gaps.push_back(gap);
     left = right - 1;
   }
   return gaps;

@@ -21,14 +21,23 @@ struct HistogramParams {
   double ceiling_height_m{1.90};   // and higher than this ceiling, header or lintel
   double depth_tolerance_m{0.04};  // a pixel is "at the median" within this ...
   double depth_tolerance_k{0.02};  // ... plus this fraction of the median
-  double min_height_m{0.5};        // accumulated height that makes a column an obstacle boundary
+  double min_height_m{0.5};        // accumulated height that makes a column an obstacle boundary ...
+  double min_visible_fraction{0.3};  // ... or this share of the floor-to-ceiling band I_D sees at that depth,
+                                     // if less (near the chair the view shows less than min_height_m of a wall)
   double max_range_m{4.5};         // farther returns are ignored
   double jump_m{0.35};             // depth step from a jamb into the opening
   int jamb_skip_columns{0};        // columns next to an opening left out when placing the jamb
   int jamb_columns{12};            // the columns beyond those whose near (20th-percentile) depth places the jamb
   double wall_run_m{0.25};         // how far beside a jamb the wall's direction is measured
-  double passage_from_m{0.2};      // a boundary between the jambs from this far past the door line (the reveal is nearer) ...
+  double passage_from_m{0.02};     // a boundary between the jambs from this far past the door line (a stop, a leaf) ...
   double passage_depth_m{0.99};    // ... to this far past it (a door leaf) narrows the opening
+  double front_from_m{0.05};       // and from this far in front of it (a leaf swung out; casings stand out less)
+  // The door line: the wall face fitted through the boundaries beside both jambs.
+  double door_line_run_m{1.2};        // boundaries this far from each jamb take part in the fit
+  double door_line_tolerance_m{0.03};   // an inlier lies this close to the line ...
+  double door_line_tolerance_k{0.01};   // ... plus this fraction of its depth
+  int door_line_min_inliers{12};       // fewer: the gap keeps its jambs from the columns beside it
+  double door_line_min_run_m{0.15};    // a side supports the line with a run of inliers at least this long
 };
 void load(ParamReader& r, HistogramParams& p);
 
@@ -66,12 +75,23 @@ struct DoorwayGap {
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& columns, const HistogramParams& params);
 
 // Narrows a gap to its clear opening: a boundary seen between the jambs that
-// stands in the passage (from from_m to depth_m past the door line, e.g. a
-// hinged leaf) moves the jamb on its side of the middle to the
+// stands in the passage (from from_m to depth_m past the door line, e.g. a leaf
+// swung in), or in front of the door line (from front_m to depth_m towards the
+// chair, a leaf swung out), moves the jamb on its side of the middle to the
 // boundary's projection on the door line, and that jamb's column to its column.
 // Shared by both detectors.
 void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, double from_m,
-                             double depth_m);
+                             double depth_m, double front_m);
+
+// Moves a gap's jambs onto the door line: the line (RANSAC, then least squares)
+// that most boundaries beside the opening lie on, within door_line_run_m of
+// either jamb: the wall face. Each jamb becomes the first boundary on the line
+// walking away from the opening (past a reveal seen at an angle, or a leaf
+// swung either way at its hinge), projected onto it; a side with none keeps its
+// edge column, its boundary projected onto the line. A gap with too
+// few boundaries on one line, or a line more than 60 deg from facing the chair,
+// is left as it is. Shared by both detectors; returns whether the gap moved.
+bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const HistogramParams& params);
 
 // The direction the boundaries run beside a jamb: from `from` to the farthest
 // valid boundary within run_m of it, walking from column `edge` by `step` (+-1);

@@ -28,6 +28,16 @@ struct Seen {
   Transform2<frame::World, frame::Vehicle> T_world_vehicle;
 };
 
+// The candidates' rejections and widths, for failure messages.
+std::string why(const Seen& seen) {
+  std::string out;
+  for (const auto& c : seen.candidates) {
+    out += " [" + std::to_string(static_cast<int>(c.rejection)) + ": " + std::to_string(c.door.width_m) + " m at (" +
+           std::to_string(c.door.centre_m.x()) + ", " + std::to_string(c.door.centre_m.y()) + ")]";
+  }
+  return out;
+}
+
 Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::uint64_t frame = 0) {
   const Transform3<frame::World, frame::Vehicle> T = testing::start_pose(s);
   const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, frame);
@@ -91,7 +101,7 @@ TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
                                          std::tuple{1.0, -2.5, 0.6, -8.0}}) {
     const worlds::Scenario s = doorway(width, x, y, yaw);
     const Seen seen = look(s);
-    ASSERT_TRUE(seen.door.has_value()) << "no door at width " << width << " from (" << x << ", " << y << ", " << yaw << ")";
+    ASSERT_TRUE(seen.door.has_value()) << "no door at width " << width << " from (" << x << ", " << y << ", " << yaw << "):" << why(seen);
     const DoorDetection& d = *seen.door;
     const Eigen::Vector2d centre_world = seen.T_world_vehicle * d.centre_m;
     const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
@@ -100,9 +110,39 @@ TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
     EXPECT_NEAR(d.width_m, width, 0.04);
     EXPECT_NEAR(centre_world.x(), 0.0, 0.05);
     EXPECT_NEAR(centre_world.y(), 0.0, 0.04);
-    // Today's accuracy (issue 5 asks for 2 cm / 3 cm / 3 deg over the paper set): seen at an
-    // angle, a jamb's reveal pulls its depth back by up to ~7 cm.
-    EXPECT_NEAR(yaw_world, 0.0, 6.0 * std::numbers::pi / 180.0);
+    // Issue 5's bar for the paper set's medians is 3 deg: the door line is fitted to the wall.
+    EXPECT_NEAR(yaw_world, 0.0, 3.0 * std::numbers::pi / 180.0);
+  }
+}
+
+TEST(DoorDetection, ALeafAtItsHingeLeavesTheJambOnTheWallLine) {
+  // A leaf swung towards the chair (out) hides the wall beside its jamb; one swung into the room at
+  // 90 deg continues the wall's boundary into the room. Either way the jamb is the wall's corner, and
+  // the clear width is measured between the stop and the leaf's face.
+  struct Case {
+    worlds::Swing swing;
+    double angle_deg, x, y, yaw_deg;
+  };
+  for (const Case& c : {Case{worlds::Swing::kOut, 100.0, -1.6, 0.1, -8.0}, Case{worlds::Swing::kIn, 90.0, -2.0, -1.0, 26.0},
+                        Case{worlds::Swing::kOut, 95.0, -2.2, 0.0, 0.0}}) {
+    worlds::Scenario s = doorway(0.95, c.x, c.y, c.yaw_deg);
+    s.door.type = worlds::DoorType::kHinged;
+    s.door.hinge = worlds::HingeSide::kRight;
+    s.door.swing = c.swing;
+    s.door.open_angle_deg = c.angle_deg;
+    const Seen seen = look(s);
+    ASSERT_TRUE(seen.door.has_value()) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
+    const DoorDetection& d = *seen.door;
+    const Eigen::Vector2d centre_world = seen.T_world_vehicle * d.centre_m;
+    const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
+    // The leaf's face towards the opening is seen at a grazing angle near the hinge (where the sensor
+    // returns nothing), or faces away from the chair: its thickness (4.5 cm) and the stop's depth
+    // (1.2 cm) may then not be taken off the width.
+    const double slack = 0.06;
+    EXPECT_GT(d.width_m, s.clear_width_m() - 0.03);
+    EXPECT_LT(d.width_m, s.clear_width_m() + slack) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
+    EXPECT_NEAR(centre_world.x(), 0.0, 0.03);
+    EXPECT_NEAR(std::abs(yaw_world), 0.0, 3.0 * std::numbers::pi / 180.0);
   }
 }
 
@@ -148,20 +188,25 @@ TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
   const auto at = [&](int u, double x, double y) {
     c[static_cast<std::size_t>(u)] = {true, x, y, 1.0, y / x};
   };
-  at(2, 2.6, 0.39);   // a leaf 0.6 m past the line, 6 cm into the opening from the left
-  at(5, 2.1, 0.0);    // 10 cm past the line: the reveal's depth, ignored
+  at(2, 2.6, 0.39);   // a leaf 0.6 m past the line, 6 cm into the opening from the left ...
+  at(3, 2.62, 0.39);  // ... seen by two columns
+  at(5, 2.1, 0.0);    // a lone column 10 cm past the line (a flying pixel): ignored
+  at(6, 1.6, -0.40);  // a leaf swung towards the chair, 0.4 m in front of the line, 5 cm in from the right
+  at(7, 1.62, -0.40);
   at(8, 4.0, -0.3);   // the room behind: beyond the passage
+  at(9, 4.02, -0.31);
   DoorwayGap g;
   g.left_column = 0;
   g.right_column = 10;
   g.left_m = {2.0, 0.45};
   g.right_m = {2.0, -0.45};
-  narrow_to_clear_opening(g, c, 0.2, 0.99);
+  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
   EXPECT_NEAR(g.left_m.y(), 0.39, 1e-9);
   EXPECT_NEAR(g.left_m.x(), 2.0, 1e-9);
   EXPECT_EQ(g.left_column, 2);
-  EXPECT_NEAR(g.right_m.y(), -0.45, 1e-9);
-  EXPECT_EQ(g.right_column, 10);
+  EXPECT_NEAR(g.right_m.y(), -0.40, 1e-9);
+  EXPECT_NEAR(g.right_m.x(), 2.0, 1e-9);
+  EXPECT_EQ(g.right_column, 6);
 }
 
 }  // namespace
