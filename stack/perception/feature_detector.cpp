@@ -304,8 +304,9 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       g.right_column = r.column;
       g.left_m = l.xy;
       g.right_m = r.xy;
-      g.left_wall_dir = wall_direction(cols, l.column, -1, l.xy, p.wall_run_m);
-      g.right_wall_dir = wall_direction(cols, r.column, +1, r.xy, p.wall_run_m);
+      refine_to_door_line(g, cols, HistogramParams{});
+      g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m);
+      g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m);
       narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, HistogramParams{}.front_from_m);
       out_.gaps.push_back(g);
       out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));

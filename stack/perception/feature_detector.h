@@ -37,7 +37,7 @@ struct FeatureParams {
   double jump_m{0.35};                // what is seen through an opening lies this much behind both jambs
   int jamb_columns{12};               // columns beside a jamb whose near (20th-percentile) depth places it
   double wall_run_m{0.25};            // how far beside a jamb the wall's direction is measured
-  double passage_from_m{0.2};         // a surface between the jambs from this far past the door line (the reveal is nearer) ...
+  double passage_from_m{0.02};        // a surface between the jambs from this far past the door line (a stop, a leaf) ...
   double passage_depth_m{0.99};       // ... to this far past it (a door leaf) narrows the opening
   // H(x, y): the ground-plane occupancy histogram for the Harris corners.
   double cell_m{0.05};                // cell size

@@ -302,8 +302,8 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     };
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
     refine_to_door_line(gap, c, p);
-    gap.left_wall_dir = wall_direction(c, static_cast<int>(left), -1, gap.left_m, p.wall_run_m);
-    gap.right_wall_dir = wall_direction(c, static_cast<int>(right), +1, gap.right_m, p.wall_run_m);
+    gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m);
+    gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m);
     narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
     // Gaps beside one door (holes in a leaf's sparse returns) can settle on the same jambs.
     const bool repeated = std::any_of(gaps.begin(), gaps.end(), [&](const DoorwayGap& o) {

@@ -19,9 +19,9 @@ class ParamReader;
 
 // F's virtual pinhole camera: looks along F's +x, image u to the right (-y), v down (-z).
 struct FusedImageParams {
-  int width_px{320};
+  int width_px{360};
   int height_px{240};
-  double hfov_deg{80.0};  // horizontal field of view, centred
+  double hfov_deg{90.0};  // horizontal field of view, centred (both sensors together span ~84 deg at 1 m)
   double up_deg{25.0};    // above the horizon at the top row
   double down_deg{42.0};  // below the horizon at the bottom row
   int stride{2};          // use every stride-th sensor pixel in u and v (VGA into 320x240: 2 is enough)

@@ -137,8 +137,8 @@ TEST(DoorDetection, ALeafAtItsHingeLeavesTheJambOnTheWallLine) {
     const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
     // The leaf's face towards the opening is seen at a grazing angle near the hinge (where the sensor
     // returns nothing), or faces away from the chair: its thickness (4.5 cm) and the stop's depth
-    // (1.2 cm) may then not be taken off the width.
-    const double slack = 0.06;
+    // (1.2 cm each side) may then not be taken off the width: never more, with 1 cm for noise.
+    const double slack = s.door.leaf_thickness_m + 2.0 * s.doorway.stop_depth_m + 0.01;
     EXPECT_GT(d.width_m, s.clear_width_m() - 0.03);
     EXPECT_LT(d.width_m, s.clear_width_m() + slack) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
     EXPECT_NEAR(centre_world.x(), 0.0, 0.03);
