@@ -21,6 +21,7 @@ void load(ParamReader& r, CostmapParams& p) {
   r.field("miss_weight", p.miss_weight);
   r.field("max_log_odds", p.max_log_odds);
   r.field("min_log_odds", p.min_log_odds);
+  r.field("occupied_log_odds", p.occupied_log_odds);
   r.ensure(p.resolution_m > 0.0 && p.size_m >= 10 * p.resolution_m, "size_m", "must hold at least 10 cells of resolution_m > 0");
   r.ensure(p.size_m / p.resolution_m <= 4000, "size_m", "at most 4000 cells per side");
   r.ensure(p.max_range_m > 0.0 && p.decay_m > 0.0 && p.margin_m >= 0.0, "max_range_m",
@@ -28,6 +29,8 @@ void load(ParamReader& r, CostmapParams& p) {
   r.ensure(p.hit_weight > 0 && p.miss_weight >= 0, "hit_weight", "hit_weight > 0, miss_weight >= 0");
   r.ensure(p.min_log_odds < 0 && p.max_log_odds > 0 && p.max_log_odds <= 100 && p.min_log_odds >= -100,
            "max_log_odds", "need -100 <= min_log_odds < 0 < max_log_odds <= 100");
+  r.ensure(p.occupied_log_odds > 0 && p.occupied_log_odds <= p.max_log_odds, "occupied_log_odds",
+           "must be in 1..max_log_odds");
 }
 
 RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& footprint) : params_(params) {
@@ -62,7 +65,7 @@ CellState RollingCostmap::cell_state(int ix, int iy) const {
   if (ix < 0 || iy < 0 || ix >= n_ || iy >= n_) return CellState::kUnknown;
   const int i = index(ix, iy);
   if (!seen_[static_cast<std::size_t>(i)]) return CellState::kUnknown;
-  return log_odds_[static_cast<std::size_t>(i)] > 0 ? CellState::kOccupied : CellState::kFree;
+  return log_odds_[static_cast<std::size_t>(i)] >= params_.occupied_log_odds ? CellState::kOccupied : CellState::kFree;
 }
 
 CellState RollingCostmap::state_at(const Eigen::Vector2d& p) const {

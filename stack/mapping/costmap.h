@@ -30,6 +30,7 @@ struct CostmapParams {
   int miss_weight{1};             // ... removed by a ray passing through it
   int max_log_odds{6};            // clamp (so a moved obstacle clears in a few frames)
   int min_log_odds{-4};
+  int occupied_log_odds{3};       // a cell is occupied from this log-odds on: two hits (one stray return is not)
 };
 void load(ParamReader& r, CostmapParams& p);
 

@@ -18,6 +18,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.field("v_samples", p.v_samples);
   r.field("w_samples", p.w_samples);
   r.field("horizon_s", p.horizon_s);
+  r.field("goal_margin_m", p.goal_margin_m);
   r.field("step_s", p.step_s);
   r.field("check_spacing_m", p.check_spacing_m);
   r.field("check_angle_rad", p.check_angle_rad);
@@ -35,6 +36,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
            "v_samples and w_samples must be >= 1 (at most 100000 trajectories)");
   r.ensure(p.horizon_s > 0.0 && p.step_s > 0.0 && p.step_s <= p.horizon_s, "step_s", "need 0 < step_s <= horizon_s");
   r.ensure(p.lookahead_m > 0.0, "lookahead_m", "must be positive");
+  r.ensure(p.goal_margin_m >= 0.0, "goal_margin_m", "must not be negative");
   r.ensure(p.check_spacing_m > 0.0 && p.check_angle_rad > 0.0, "check_spacing_m", "check_spacing_m and check_angle_rad must be positive");
 }
 
@@ -54,9 +56,13 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   const double w_lo = std::clamp(current.w_rps - p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
   const double w_hi = std::clamp(current.w_rps + p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
   const int max_steps = std::max(1, static_cast<int>(std::lround(p.horizon_s / p.step_s)));
+  // A trajectory runs for the horizon, or until it has covered the way left to the goal (plus a
+  // margin): the chair stops there, so what lies beyond (a corridor's far wall) does not matter.
+  const double to_goal = std::max(path.remaining_m(pose.translation_m), 0.0) + p.goal_margin_m;
+  const auto horizon_for = [&](double v) { return std::abs(v) * p.horizon_s > to_goal ? to_goal / std::abs(v) : p.horizon_s; };
   // Fewer footprint checks on short, straight trajectories: every check_spacing_m or check_angle_rad.
-  const auto steps_for = [&](double v, double w) {
-    const double n = std::max(std::abs(v) * p.horizon_s / p.check_spacing_m, std::abs(w) * p.horizon_s / p.check_angle_rad);
+  const auto steps_for = [&](double v, double w, double horizon) {
+    const double n = std::max(std::abs(v) * horizon / p.check_spacing_m, std::abs(w) * horizon / p.check_angle_rad);
     return std::clamp(static_cast<int>(std::ceil(n)), 1, max_steps);
   };
 
@@ -72,8 +78,9 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       const double w = sample(w_lo, w_hi, iw, p.w_samples);
       ++best.evaluated;
       Transform2<frame::Odom, frame::Vehicle> q = pose;
-      const int steps = steps_for(v, w);
-      const double dt = p.horizon_s / steps;
+      const double horizon = horizon_for(v);
+      const int steps = steps_for(v, w, horizon);
+      const double dt = horizon / steps;
       for (int k = 0; k < steps; ++k) {
         // Exact constant-(v, w) arc over one step.
         const double mid = q.yaw_rad + 0.5 * w * dt;

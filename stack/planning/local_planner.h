@@ -25,7 +25,8 @@ struct LocalPlannerParams {
   double period_s{0.1};         // planning period: the dynamic window spans what it allows
   int v_samples{20};            // samples per axis (v x w trajectories per cycle)
   int w_samples{21};
-  double horizon_s{2.0};        // forward simulation
+  double horizon_s{2.0};        // forward simulation ...
+  double goal_margin_m{0.05};   // ... but no farther than this past the goal G (the goal tolerance), where the chair stops
   double step_s{0.1};           // footprint checked at least every step ...
   double check_spacing_m{0.05}; // ... and every this much travel
   double check_angle_rad{0.08}; // ... and every this much turn (the footprint's corners move 4.6 cm)

@@ -24,9 +24,18 @@ ObstacleScan fan(double range_m, bool hit, double half_angle_rad, int rays) {
   return s;
 }
 
-TEST(Costmap, MarksHitsClearsBeforeThemLeavesTheRestUnknown) {
+TEST(Costmap, AStrayReturnIsNoObstacleASecondMakesOne) {
   RollingCostmap map({}, chair_footprint());
   map.update(fan(2.0, true, 0.3, 61), Pose{});
+  EXPECT_NE(map.state_at({2.01, 0.0}), CellState::kOccupied);  // one frame's flying pixel or noise
+  EXPECT_GT(map.distance_m({1.5, 0.0}), 1.0);
+  map.update(fan(2.0, true, 0.3, 61), Pose{});
+  EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kOccupied);
+}
+
+TEST(Costmap, MarksHitsClearsBeforeThemLeavesTheRestUnknown) {
+  RollingCostmap map({}, chair_footprint());
+  for (int i = 0; i < 2; ++i) map.update(fan(2.0, true, 0.3, 61), Pose{});  // two frames: see occupied_log_odds
   EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kOccupied);
   EXPECT_EQ(map.state_at({1.0, 0.0}), CellState::kFree);
   EXPECT_EQ(map.state_at({0.2, 0.0}), CellState::kFree);
@@ -37,7 +46,7 @@ TEST(Costmap, MarksHitsClearsBeforeThemLeavesTheRestUnknown) {
 
 TEST(Costmap, AMovedObstacleIsClearedByLaterRays) {
   RollingCostmap map({}, chair_footprint());
-  map.update(fan(2.0, true, 0.3, 61), Pose{});
+  for (int i = 0; i < 2; ++i) map.update(fan(2.0, true, 0.3, 61), Pose{});
   ASSERT_EQ(map.state_at({2.01, 0.0}), CellState::kOccupied);
   // The obstacle went away: rays now end at 3 m on something else.
   for (int i = 0; i < 4; ++i) map.update(fan(3.0, true, 0.3, 61), Pose{});
@@ -86,7 +95,7 @@ TEST(Costmap, ThePolygonFitsAnEightyTwoCentimetreDoorACircleWouldNot) {
 
 TEST(Costmap, RollingKeepsWhatWasSeen) {
   RollingCostmap map({}, chair_footprint());
-  map.update(fan(2.0, true, 0.3, 61), Pose{});
+  for (int i = 0; i < 2; ++i) map.update(fan(2.0, true, 0.3, 61), Pose{});
   const Eigen::Vector2d origin = map.origin_m();
   map.update(ObstacleScan{}, Pose(1.2, 0.0, 0.0));  // far enough from the centre to roll
   EXPECT_NE(map.origin_m().x(), origin.x());

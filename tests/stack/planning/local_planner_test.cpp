@@ -112,6 +112,24 @@ TEST(LocalPlanner, StopsWhenTheOpeningIsBlocked) {
   EXPECT_FALSE(o.collided);
 }
 
+TEST(LocalPlanner, ArrivesWhenAWallStandsJustPastTheGoal) {
+  // A corridor beyond the door: its far wall 15 cm in front of the chair once it stands at the goal
+  // (0.99 m past the sill). With v >= 0.1 m/s a full 2 s horizon always reaches the wall; trajectories
+  // that end at the goal, where the chair stops, do not.
+  RollingCostmap map({}, chair_footprint());
+  Wall wall;
+  wall.parts.push_back(Polygon2::rectangle({0.99 + 0.495 + 0.15, -4.0}, {0.99 + 0.495 + 0.27, 4.0}));
+  wall.draw(map);
+  const Outcome o = drive(Pose(-2.0, 0.1, 0.1), map, wall, LocalPlanner{});
+  EXPECT_TRUE(o.reached) << (o.stuck ? "no admissible trajectory" : "timed out");
+  EXPECT_FALSE(o.collided);
+  LocalPlannerParams whole_horizon;
+  whole_horizon.goal_margin_m = 100.0;
+  const Outcome blind = drive(Pose(-2.0, 0.1, 0.1), map, wall, LocalPlanner{whole_horizon});
+  EXPECT_TRUE(blind.stuck) << "the wall should block trajectories that run on past the goal";
+  EXPECT_FALSE(blind.collided);
+}
+
 TEST(LocalPlanner, SamplesOnlyInsideTheDynamicWindow) {
   RollingCostmap map({}, chair_footprint());
   map.refresh();
