@@ -171,8 +171,18 @@ void Copilot::plan(double t_s) {
     blocked_ = 0;
     return;
   }
+  // A short room or corridor beyond: the goal comes back along the normal until the footprint fits
+  // there, clear of what the costmap has seen, but no nearer the sill than min_goal_past_sill_m.
+  DoorPathParams path_params = config_.path;
+  const Eigen::Vector2d normal(std::cos(committed_->yaw_odom_rad), std::sin(committed_->yaw_odom_rad));
+  constexpr double kGoalStep_m = 0.05, kGoalMaxCost = 0.5;  // some room ahead: the planner runs a little past G
+  while (path_params.goal_past_sill_m - kGoalStep_m >= path_params.min_goal_past_sill_m) {
+    const Eigen::Vector2d g = committed_->centre_odom_m + path_params.goal_past_sill_m * normal;
+    if (costmap_.footprint_cost(Transform2<frame::Odom, frame::Vehicle>(g.x(), g.y(), committed_->yaw_odom_rad)) < kGoalMaxCost) break;
+    path_params.goal_past_sill_m -= kGoalStep_m;
+  }
   status_.path = make_door_path(committed_->centre_odom_m, committed_->yaw_odom_rad, committed_->width_m,
-                                T.translation_m, config_.path);
+                                T.translation_m, path_params);
   status_.plan = planner_.plan(costmap_, *status_.path, T, {odometry_.speed_mps(), odometry_.yaw_rate_rps()});
   ++status_.plans;
   blocked_ = status_.plan.valid ? 0 : blocked_ + 1;

@@ -9,6 +9,9 @@ namespace copilot {
 
 void load(ParamReader& r, DoorPathParams& p) {
   r.field("goal_past_sill_m", p.goal_past_sill_m);
+  r.field("min_goal_past_sill_m", p.min_goal_past_sill_m);
+  r.ensure(p.min_goal_past_sill_m > 0.0 && p.min_goal_past_sill_m <= p.goal_past_sill_m, "min_goal_past_sill_m",
+           "must be in (0, goal_past_sill_m]");
   r.field("min_approach_m", p.min_approach_m);
   r.field("spacing_m", p.spacing_m);
   r.ensure(p.goal_past_sill_m > 0.0, "goal_past_sill_m", "must be positive");

@@ -14,7 +14,8 @@ namespace copilot {
 class ParamReader;
 
 struct DoorPathParams {
-  double goal_past_sill_m{0.99};  // G: this far past the door line along the normal (one chair length)
+  double goal_past_sill_m{0.99};  // G: this far past the door line along the normal (one chair length) ...
+  double min_goal_past_sill_m{0.75}; // ... or, where the footprint would not fit there (a corridor beyond), less, to this
   double min_approach_m{1.0};     // the path starts at least this far before the door line
   double spacing_m{0.05};         // between the polyline's points (for drawing and logs)
 };

@@ -53,6 +53,22 @@ TEST(ClosedLoop, ThroughAStraightDoorAndThroughOneApproachedAtAnAngle) {
   }
 }
 
+TEST(ClosedLoop, IntoACorridorTooShallowForTheUsualGoal) {
+  // A corridor 1.45 m wide beyond a 0.2 m wall (as paper_00142 of the seed-1 regression): with the
+  // goal one chair length (0.99 m) past the sill the chair's front would stand 16 cm from the far
+  // wall, inside the costmap's costly band; the goal comes back until the footprint fits, and the
+  // chair still ends wholly past the wall.
+  worlds::Scenario s = doorway(0.95, -2.5, 0.0, 0.0);
+  s.wall.thickness_m = 0.2;
+  s.beyond.type = worlds::Beyond::kCorridor;
+  s.beyond.depth_m = 1.45;
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0);
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_GT(r.trajectory.back().x_m, s.wall.thickness_m + 0.495);
+}
+
 TEST(ClosedLoop, GeneratedDoorsOfEachProfileNeverCollide) {
   int passed = 0;
   for (const auto profile : {worlds::Profile::kPaper, worlds::Profile::kNegatives, worlds::Profile::kHard}) {
