@@ -24,7 +24,7 @@ struct FusedImageParams {
   double hfov_deg{90.0};  // horizontal field of view, centred (both sensors together span ~84 deg at 1 m)
   double up_deg{25.0};    // above the horizon at the top row
   double down_deg{42.0};  // below the horizon at the bottom row
-  int stride{2};          // use every stride-th sensor pixel in u and v (VGA into 320x240: 2 is enough)
+  int stride{2};          // use every stride-th sensor pixel in u and v (VGA into 360x240: 2 is enough)
 };
 void load(ParamReader& r, FusedImageParams& p);
 
