@@ -14,6 +14,7 @@ costmap:
   size_m: 8.0                 # rolling window centred on the chair
   resolution_m: 0.05
   margin_m: 0.03              # the footprint polygon is lethal this close to an obstacle
+  occupied_log_odds: 3        # two hits make a cell occupied: one stray return does not stop the chair
 
 planner:
   v_min_mps: 0.1              # the paper's defaults
