@@ -32,6 +32,9 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("door_line_min_run_m", p.door_line_min_run_m);
   r.ensure(p.door_line_min_inliers >= 2, "door_line_min_inliers", "must be at least 2");
   r.ensure(p.door_line_tolerance_m > 0.0, "door_line_tolerance_m", "must be positive");
+  r.ensure(p.door_line_tolerance_k >= 0.0, "door_line_tolerance_k", "must not be negative");
+  r.ensure(p.door_line_run_m > 0.0 && p.door_line_min_run_m >= 0.0, "door_line_run_m",
+           "door_line_run_m must be positive, door_line_min_run_m not negative");
   r.ensure(p.passage_from_m < p.passage_depth_m, "passage_depth_m", "must exceed passage_from_m");
   r.ensure(p.jamb_skip_columns >= 0 && p.jamb_skip_columns <= 50, "jamb_skip_columns", "must be in 0..50");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
