@@ -28,6 +28,8 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("wall_run_m", p.wall_run_m);
   r.field("passage_from_m", p.passage_from_m);
   r.field("passage_depth_m", p.passage_depth_m);
+  r.field("front_from_m", p.front_from_m);
+  r.section("door_line", p.door_line);
   r.field("cell_m", p.cell_m);
   r.field("grid_depth_m", p.grid_depth_m);
   r.field("grid_half_width_m", p.grid_half_width_m);
@@ -304,10 +306,10 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       g.right_column = r.column;
       g.left_m = l.xy;
       g.right_m = r.xy;
-      refine_to_door_line(g, cols, HistogramParams{});
+      refine_to_door_line(g, cols, p.door_line);
       g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m);
       g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m);
-      narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, HistogramParams{}.front_from_m);
+      narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, p.front_from_m);
       out_.gaps.push_back(g);
       out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));
       break;  // the first right jamb closes the opening

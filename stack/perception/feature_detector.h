@@ -39,6 +39,8 @@ struct FeatureParams {
   double wall_run_m{0.25};            // how far beside a jamb the wall's direction is measured
   double passage_from_m{0.02};        // a surface between the jambs from this far past the door line (a stop, a leaf) ...
   double passage_depth_m{0.99};       // ... to this far past it (a door leaf) narrows the opening
+  double front_from_m{0.05};          // and from this far in front of it (a leaf swung out; casings stand out less)
+  DoorLineParams door_line;           // the jambs placed on the wall's fitted line (section door_line)
   // H(x, y): the ground-plane occupancy histogram for the Harris corners.
   double cell_m{0.05};                // cell size
   double grid_depth_m{4.5};           // x from 0 to this (F frame)

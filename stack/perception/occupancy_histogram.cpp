@@ -10,6 +10,18 @@
 
 namespace copilot {
 
+void load(ParamReader& r, DoorLineParams& p) {
+  r.field("run_m", p.run_m);
+  r.field("tolerance_m", p.tolerance_m);
+  r.field("tolerance_k", p.tolerance_k);
+  r.field("min_inliers", p.min_inliers);
+  r.field("min_run_m", p.min_run_m);
+  r.ensure(p.min_inliers >= 2, "min_inliers", "must be at least 2");
+  r.ensure(p.tolerance_m > 0.0, "tolerance_m", "must be positive");
+  r.ensure(p.tolerance_k >= 0.0, "tolerance_k", "must not be negative");
+  r.ensure(p.run_m > 0.0 && p.min_run_m >= 0.0, "run_m", "run_m must be positive, min_run_m not negative");
+}
+
 void load(ParamReader& r, HistogramParams& p) {
   r.field("floor_height_m", p.floor_height_m);
   r.field("ceiling_height_m", p.ceiling_height_m);
@@ -25,16 +37,7 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("passage_from_m", p.passage_from_m);
   r.field("passage_depth_m", p.passage_depth_m);
   r.field("front_from_m", p.front_from_m);
-  r.field("door_line_run_m", p.door_line_run_m);
-  r.field("door_line_tolerance_m", p.door_line_tolerance_m);
-  r.field("door_line_tolerance_k", p.door_line_tolerance_k);
-  r.field("door_line_min_inliers", p.door_line_min_inliers);
-  r.field("door_line_min_run_m", p.door_line_min_run_m);
-  r.ensure(p.door_line_min_inliers >= 2, "door_line_min_inliers", "must be at least 2");
-  r.ensure(p.door_line_tolerance_m > 0.0, "door_line_tolerance_m", "must be positive");
-  r.ensure(p.door_line_tolerance_k >= 0.0, "door_line_tolerance_k", "must not be negative");
-  r.ensure(p.door_line_run_m > 0.0 && p.door_line_min_run_m >= 0.0, "door_line_run_m",
-           "door_line_run_m must be positive, door_line_min_run_m not negative");
+  r.section("door_line", p.door_line);
   r.ensure(p.passage_from_m < p.passage_depth_m, "passage_depth_m", "must exceed passage_from_m");
   r.ensure(p.jamb_skip_columns >= 0 && p.jamb_skip_columns <= 50, "jamb_skip_columns", "must be in 0..50");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
@@ -121,7 +124,7 @@ void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c
   g.right_column = std::min(right_col, g.right_column);
 }
 
-bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, const HistogramParams& p) {
+void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, const DoorLineParams& p) {
   struct Sample {
     int column;
     int side;  // 0 left of the opening, 1 right
@@ -137,14 +140,14 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
       if (!b.valid) continue;
       const Eigen::Vector2d xy(b.x_m, b.y_m);
-      if ((xy - from).norm() > p.door_line_run_m) break;
+      if ((xy - from).norm() > p.run_m) break;
       pts.push_back({static_cast<int>(k), side, xy});
     }
   }
-  if (static_cast<int>(pts.size()) < p.door_line_min_inliers) return false;
-  const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.door_line_tolerance_m + p.door_line_tolerance_k * xy.x(); };
+  if (static_cast<int>(pts.size()) < p.min_inliers) return;
+  const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.tolerance_m + p.tolerance_k * xy.x(); };
   // A line's support: on each side, the inliers of its longest run along the boundaries (two
-  // outliers in a row end a run), if that run is at least door_line_min_run_m long. A wall is such a
+  // outliers in a row end a run), if that run is at least min_run_m long. A wall is such a
   // run; a line that merely crosses a leaf or clutter picks up a few centimetres of it. `member`
   // (optional) marks the supporting points.
   const auto support = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& normal, std::vector<char>* member) {
@@ -159,7 +162,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
           if (run == 0) run_begin = i;
           ++run;
           misses = 0;
-          if (run > best_run && (s.xy - pts[run_begin].xy).norm() >= p.door_line_min_run_m) {
+          if (run > best_run && (s.xy - pts[run_begin].xy).norm() >= p.min_run_m) {
             best_run = run;
             best_begin = run_begin;
             best_end = i + 1;
@@ -201,7 +204,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       best_normal = normal;
     }
   }
-  if (best < p.door_line_min_inliers) return false;
+  if (best < p.min_inliers) return;
   // Least squares on the supporting points, three times over: their centroid and principal direction.
   Eigen::Vector2d mean = best_a, normal = best_normal;
   std::vector<char> member(pts.size());
@@ -215,7 +218,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       sum += pts[i].xy;
       ++k;
     }
-    if (k < p.door_line_min_inliers) return false;
+    if (k < p.min_inliers) return;
     const Eigen::Vector2d centroid = sum / k;
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -227,8 +230,8 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     normal = Eigen::Vector2d(-along.y(), along.x());
     if (normal.x() < 0.0) normal = -normal;
   }
-  if (normal.x() < 0.5) return false;  // more than 60 deg from facing the chair: a side wall, not the door's
-  // Each side's jamb: its first inlier from the opening outward, or its edge ray on the line.
+  if (normal.x() < 0.5) return;  // more than 60 deg from facing the chair: a side wall, not the door's
+  // Each side's jamb: its first inlier from the opening outward, or its edge column's boundary on the line.
   Eigen::Vector2d jamb[2];
   int column[2] = {g.left_column, g.right_column};
   for (int side = 0; side < 2; ++side) {
@@ -252,7 +255,6 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   g.right_m = jamb[1];
   g.left_column = column[0];
   g.right_column = column[1];
-  return true;
 }
 
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, int step, const Eigen::Vector2d& from,
@@ -304,7 +306,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       return Eigen::Vector2d(x, c[edge].y_m);
     };
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
-    refine_to_door_line(gap, c, p);
+    refine_to_door_line(gap, c, p.door_line);
     gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m);
     gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m);
     narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);

@@ -16,6 +16,17 @@ namespace copilot {
 
 class ParamReader;
 
+// The door line: the wall face fitted through the boundaries beside both jambs
+// (refine_to_door_line). Both detectors hold one, under the key `door_line`.
+struct DoorLineParams {
+  double run_m{1.2};           // boundaries this far from each jamb take part in the fit
+  double tolerance_m{0.03};    // an inlier lies this close to the line ...
+  double tolerance_k{0.01};    // ... plus this fraction of its depth
+  int min_inliers{12};         // fewer: the gap keeps its jambs from the columns beside it
+  double min_run_m{0.15};      // a side supports the line with a run of inliers at least this long
+};
+void load(ParamReader& r, DoorLineParams& p);
+
 struct HistogramParams {
   double floor_height_m{0.10};     // pixels lower than this above the floor are floor
   double ceiling_height_m{1.90};   // and higher than this ceiling, header or lintel
@@ -32,12 +43,7 @@ struct HistogramParams {
   double passage_from_m{0.02};     // a boundary between the jambs from this far past the door line (a stop, a leaf) ...
   double passage_depth_m{0.99};    // ... to this far past it (a door leaf) narrows the opening
   double front_from_m{0.05};       // and from this far in front of it (a leaf swung out; casings stand out less)
-  // The door line: the wall face fitted through the boundaries beside both jambs.
-  double door_line_run_m{1.2};        // boundaries this far from each jamb take part in the fit
-  double door_line_tolerance_m{0.03};   // an inlier lies this close to the line ...
-  double door_line_tolerance_k{0.01};   // ... plus this fraction of its depth
-  int door_line_min_inliers{12};       // fewer: the gap keeps its jambs from the columns beside it
-  double door_line_min_run_m{0.15};    // a side supports the line with a run of inliers at least this long
+  DoorLineParams door_line;        // the jambs placed on the wall's fitted line (section door_line)
 };
 void load(ParamReader& r, HistogramParams& p);
 
@@ -84,14 +90,14 @@ void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>&
                              double depth_m, double front_m);
 
 // Moves a gap's jambs onto the door line: the line (RANSAC, then least squares)
-// that most boundaries beside the opening lie on, within door_line_run_m of
-// either jamb: the wall face. Each jamb becomes the first boundary on the line
+// that most boundaries beside the opening lie on, within run_m of either jamb:
+// the wall face. Each jamb becomes the first boundary on the line
 // walking away from the opening (past a reveal seen at an angle, or a leaf
 // swung either way at its hinge), projected onto it; a side with none keeps its
 // edge column, its boundary projected onto the line. A gap with too
 // few boundaries on one line, or a line more than 60 deg from facing the chair,
-// is left as it is. Shared by both detectors; returns whether the gap moved.
-bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const HistogramParams& params);
+// is left as it is. Shared by both detectors.
+void refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const DoorLineParams& params);
 
 // The direction the boundaries run beside a jamb: from `from` to the farthest
 // valid boundary within run_m of it, walking from column `edge` by `step` (+-1);
