@@ -1,7 +1,8 @@
 // The stack's door detection per frame pair on one core: the depth LUT correction
-// of a VGA frame, warp & fuse of two VGA frames, the occupancy histogram (and
-// finding the openings), the feature detector, VALIDATE-DOORS, and the whole
-// pipeline with either detector. Frames are rendered once (carmine-1.09) from a
+// of a whole VGA frame, warp & fuse of two VGA frames (without and with both
+// LUTs applied as they are fused), the occupancy histogram (and finding the
+// openings), the feature detector, VALIDATE-DOORS, and the whole pipeline (two
+// raw VGA frames, LUTs included, to the door) with either detector. Frames are rendered once (carmine-1.09) from a
 // generated paper scene.
 //   taskset -c 0 build/bench/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -52,13 +53,12 @@ Frames& frames() {
   return f;
 }
 
-void BM_LutCorrection(benchmark::State& state) {
-  // A LUT with a different, plausible quadratic at every pixel (K within about +-3 % over 0.5-4 m).
-  const DepthImage& frame = frames().images[0];
+// A LUT with a different, plausible quadratic at every pixel (K within about +-3 % over 0.5-4 m).
+DepthLut plausible_lut(int width, int height) {
   DepthLut lut;
-  lut.width = frame.width;
-  lut.height = frame.height;
-  const auto n = static_cast<std::size_t>(frame.width * frame.height);
+  lut.width = width;
+  lut.height = height;
+  const auto n = static_cast<std::size_t>(width * height);
   lut.a.resize(n);
   lut.b.resize(n);
   lut.c.resize(n);
@@ -68,6 +68,27 @@ void BM_LutCorrection(benchmark::State& state) {
     lut.b[i] = -0.004f * t;
     lut.c[i] = 1.0f + 0.01f * t;
   }
+  return lut;
+}
+
+// Both sensors' LUTs folded into warp & fuse, as the Copilot runs it.
+WarpFuse fuse_with_luts(const std::vector<DepthLut>& luts) {
+  WarpFuse fuse(frames().chair.sensors);
+  for (std::size_t k = 0; k < luts.size(); ++k) fuse.set_lut(k, &luts[k]);
+  return fuse;
+}
+
+std::vector<DepthLut> sensor_luts() {
+  std::vector<DepthLut> luts;
+  for (const DepthImage& f : frames().images) luts.push_back(plausible_lut(f.width, f.height));
+  return luts;
+}
+
+// The whole-frame correction (DepthLut::correct, what copilot-calibrate and the
+// tests use); the Copilot applies the LUT inside warp & fuse instead.
+void BM_LutCorrection(benchmark::State& state) {
+  const DepthImage& frame = frames().images[0];
+  const DepthLut lut = plausible_lut(frame.width, frame.height);
   DepthImage work = frame;
   for (auto _ : state) {
     state.PauseTiming();
@@ -80,6 +101,16 @@ void BM_LutCorrection(benchmark::State& state) {
 
 void BM_WarpFuseTwoVga(benchmark::State& state) {
   WarpFuse fuse(frames().chair.sensors);
+  FusedDepth out;
+  for (auto _ : state) {
+    fuse.fuse(frames().ptrs, out);
+    benchmark::DoNotOptimize(out.x_m.data());
+  }
+}
+
+void BM_WarpFuseTwoVgaWithLuts(benchmark::State& state) {
+  const std::vector<DepthLut> luts = sensor_luts();
+  WarpFuse fuse = fuse_with_luts(luts);
   FusedDepth out;
   for (auto _ : state) {
     fuse.fuse(frames().ptrs, out);
@@ -122,7 +153,8 @@ void BM_ValidateDoors(benchmark::State& state) {
 }
 
 void BM_WholePipeline(benchmark::State& state) {
-  WarpFuse fuse(frames().chair.sensors);
+  const std::vector<DepthLut> luts = sensor_luts();
+  WarpFuse fuse = fuse_with_luts(luts);
   FusedDepth fused;
   std::vector<ColumnBoundary> columns;
   const HistogramParams hp;
@@ -138,7 +170,8 @@ void BM_WholePipeline(benchmark::State& state) {
 }
 
 void BM_WholePipelineFeatures(benchmark::State& state) {
-  WarpFuse fuse(frames().chair.sensors);
+  const std::vector<DepthLut> luts = sensor_luts();
+  WarpFuse fuse = fuse_with_luts(luts);
   FusedDepth fused;
   FeatureDetector detector;
   const DoorValidationParams vp;
@@ -178,6 +211,7 @@ void BM_WallPlaneRansac(benchmark::State& state) {
 BENCHMARK(BM_WallPlaneRansac)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LutCorrection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WarpFuseTwoVga)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarpFuseTwoVgaWithLuts)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OccupancyHistogram)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FeatureDetection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidateDoors)->Unit(benchmark::kMillisecond);

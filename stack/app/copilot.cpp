@@ -58,6 +58,8 @@ Copilot::Copilot(const ChairModel& chair, const CopilotConfig& config, std::vect
       latest_(chair.sensors.size()),
       have_(chair.sensors.size(), false) {
   luts_.resize(chair.sensors.size());
+  // The LUTs are applied inside warp & fuse, to the pixels it reads (throws on a LUT of the wrong size).
+  for (std::size_t k = 0; k < luts_.size(); ++k) fuse_.set_lut(k, luts_[k] ? &*luts_[k] : nullptr);
   fused_ = fuse_.geometry();
   costmap_.refresh();
 }
@@ -116,16 +118,7 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
     latest_[k].width = img->width;
     latest_[k].height = img->height;
     latest_[k].stamp_s = img->stamp_s;
-    latest_[k].mm.assign(img->mm.begin(), img->mm.end());
-    const auto& lut = luts_[k];
-    if (lut) {
-      if (lut->width != img->width || lut->height != img->height) {
-        ++status_.frames_rejected;
-        have_[k] = false;
-        continue;
-      }
-      lut->correct(latest_[k]);
-    }
+    latest_[k].mm.assign(img->mm.begin(), img->mm.end());  // raw: fuse_ applies the LUT
     have_[k] = true;
     any = true;
     newest = std::max(newest, img->stamp_s);

@@ -116,7 +116,7 @@ class Copilot {
   bus::FrameEncoder encoder_;
   CopilotStatus status_;
 
-  std::vector<DepthImage> latest_;        // per sensor: the newest frame (corrected)
+  std::vector<DepthImage> latest_;        // per sensor: the newest frame (raw; the LUT is applied as it is fused)
   std::vector<bool> have_;
   std::vector<const DepthImage*> fuse_inputs_;  // the frames fresh enough to fuse
   double joystick_x_{0}, joystick_y_{0}, joystick_t_{-1e9};

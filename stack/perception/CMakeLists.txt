@@ -10,3 +10,6 @@ copilot_library(copilot_perception
   PRIVATE_DEPS opencv_core opencv_imgproc pcl_sample_consensus pcl_common)
 # PCL's headers warn under the project's flags: include them as system headers.
 target_include_directories(copilot_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+# The fuse's projection loop is branch-free selects; GCC vectorises it only when
+# told floating-point compares cannot trap (the stack never unmasks FP exceptions).
+set_source_files_properties(warp_fuse.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

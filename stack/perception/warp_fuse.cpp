@@ -1,7 +1,11 @@
 #include "stack/perception/warp_fuse.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "stack/core/yaml_params.h"
 
@@ -45,24 +49,65 @@ WarpFuse::WarpFuse(const std::vector<SensorMount>& sensors, const FusedImagePara
     const Eigen::Matrix3d R = s.T_vehicle_sensor.rotation();  // F has the vehicle's orientation
     r.origin_F = (s.T_vehicle_sensor.translation() - mid).cast<float>();
     // Only the pixels fuse() reads (every stride-th in u and v), packed: a quarter of the memory at stride 2.
-    r.ray.clear();
-    r.ray.reserve(static_cast<std::size_t>(((r.width + p.stride - 1) / p.stride) * ((r.height + p.stride - 1) / p.stride)));
+    r.cols = (r.width + p.stride - 1) / p.stride;
     for (int v = 0; v < r.height; v += p.stride) {
-      for (int u = 0; u < r.width; u += p.stride) r.ray.push_back((R * s.intrinsics.unproject(u, v)).cast<float>());
+      for (int u = 0; u < r.width; u += p.stride) {
+        const Eigen::Vector3f ray = (R * s.intrinsics.unproject(u, v)).cast<float>();
+        r.rx.push_back(ray.x());
+        r.ry.push_back(ray.y());
+        r.rz.push_back(ray.z());
+      }
     }
+    r.a.assign(r.rx.size(), 0.0f);
+    r.b.assign(r.rx.size(), 0.0f);
+    r.c.assign(r.rx.size(), 1.0f);
     sensors_.push_back(std::move(r));
+  }
+}
+
+void WarpFuse::set_lut(std::size_t k, const DepthLut* lut) {
+  if (k >= sensors_.size()) {
+    throw std::invalid_argument("warp & fuse: no sensor " + std::to_string(k) + " for a depth LUT (" +
+                                std::to_string(sensors_.size()) + " sensors)");
+  }
+  SensorRays& s = sensors_[k];
+  if (lut && (lut->width != s.width || lut->height != s.height ||
+              lut->a.size() != static_cast<std::size_t>(s.width * s.height) || lut->b.size() != lut->a.size() ||
+              lut->c.size() != lut->a.size())) {
+    throw std::invalid_argument("depth LUT of " + lut->serial + " is " + std::to_string(lut->width) + "x" +
+                                std::to_string(lut->height) + ", sensor " + std::to_string(k) + " " +
+                                std::to_string(s.width) + "x" + std::to_string(s.height));
+  }
+  std::size_t j = 0;
+  for (int v = 0; v < s.height; v += params_.stride) {
+    for (int u = 0; u < s.width; u += params_.stride, ++j) {
+      const auto i = static_cast<std::size_t>(v * s.width + u);
+      s.a[j] = lut ? lut->a[i] : 0.0f;
+      s.b[j] = lut ? lut->b[i] : 0.0f;
+      s.c[j] = lut ? lut->c[i] : 1.0f;
+    }
   }
 }
 
 void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& out) {
   if (out.width != template_.width || out.height != template_.height) out = template_;
-  std::fill(out.x_m.begin(), out.x_m.end(), 0.0f);
-  const auto fx = static_cast<float>(template_.fx_px);
-  const auto fy = static_cast<float>(template_.fy_px);
-  const auto cx = static_cast<float>(template_.cx_px);
-  const auto cy = static_cast<float>(template_.cy_px);
   const int W = template_.width;
   const int H = template_.height;
+  const auto cells = static_cast<std::size_t>(W * H);
+  // Fused into a private buffer one cell longer than I_D: a point that misses
+  // I_D (no return, behind F, off the image) is sent to the last cell, so the
+  // loop has no unpredictable branch; empty cells hold +inf until the copy out.
+  nearest_.assign(cells + 1, std::numeric_limits<float>::infinity());
+  winner_.assign(cells + 1, 0);
+  float* const nearest = nearest_.data();
+  std::uint8_t* const winner = winner_.data();
+  const auto fx = static_cast<float>(template_.fx_px);
+  const auto fy = static_cast<float>(template_.fy_px);
+  const auto cx = static_cast<float>(template_.cx_px) + 0.5f;  // + 0.5: truncation rounds to the nearest column
+  const auto cy = static_cast<float>(template_.cy_px) + 0.5f;
+  const auto Wf = static_cast<float>(W);
+  const auto Hf = static_cast<float>(H);
+  const int dump = static_cast<int>(cells);
   const int stride = params_.stride;
   for (std::size_t k = 0; k < sensors_.size() && k < frames.size(); ++k) {
     const DepthImage* img = frames[k];
@@ -72,29 +117,55 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
       ++rejected_;
       continue;
     }
-    const Eigen::Vector3f* rays = s.ray.data();
-    for (int v = 0; v < s.height; v += stride) {
-      const std::uint16_t* row = &img->mm[static_cast<std::size_t>(v * s.width)];
-      for (int u = 0; u < s.width; u += stride, ++rays) {
-        if (!row[u]) continue;
-        const float z = 1e-3f * static_cast<float>(row[u]);
-        const Eigen::Vector3f p = s.origin_F + z * *rays;
-        if (p.x() <= 0.05f) continue;
-        const float inv = 1.0f / p.x();
-        const float uu = cx - fx * p.y() * inv + 0.5f;
-        const float vv = cy - fy * p.z() * inv + 0.5f;
-        if (uu < 0.0f || vv < 0.0f) continue;  // (a cast would round -0.7 up to column 0)
-        const int uf = static_cast<int>(uu);
-        const int vf = static_cast<int>(vv);
-        if (uf >= W || vf >= H) continue;
-        const auto i = static_cast<std::size_t>(vf * W + uf);
-        float& cell = out.x_m[i];
-        if (cell == 0.0f || p.x() < cell) {
-          cell = p.x();
-          out.sensor[i] = static_cast<std::uint8_t>(k);
+    const auto id = static_cast<std::uint8_t>(k);
+    const float ox = s.origin_F.x(), oy = s.origin_F.y(), oz = s.origin_F.z();
+    const int n = s.cols;
+    row_x_.resize(static_cast<std::size_t>(n));
+    row_cell_.resize(static_cast<std::size_t>(n));
+    float* const row_x = row_x_.data();
+    int* const row_cell = row_cell_.data();
+    std::size_t first = 0;  // this row's first fused pixel
+    for (int v = 0; v < s.height; v += stride, first += static_cast<std::size_t>(n)) {
+      const std::uint16_t* mm = &img->mm[static_cast<std::size_t>(v * s.width)];
+      const float* rx = &s.rx[first];
+      const float* ry = &s.ry[first];
+      const float* rz = &s.rz[first];
+      const float* la = &s.a[first];
+      const float* lb = &s.b[first];
+      const float* lc = &s.c[first];
+      // Project the row (branch-free, so it vectorises), then keep the nearest point per cell.
+      for (int j = 0; j < n; ++j) {
+        float z = 1e-3f * static_cast<float>(mm[j * stride]);
+        z *= (la[j] * z + lb[j]) * z + lc[j];  // X*, Y*, Z* = K (X, Y, Z), eq. (1)
+        const float px = ox + z * rx[j];
+        const float py = oy + z * ry[j];
+        const float pz = oz + z * rz[j];
+        const float inv = 1.0f / (px > 0.05f ? px : 0.05f);
+        const float uu = cx - fx * py * inv;
+        const float vv = cy - fy * pz * inv;
+        const bool in = (z > 0.0f) & (px > 0.05f) & (uu >= 0.0f) & (vv >= 0.0f) & (uu < Wf) & (vv < Hf);
+        float uc = uu > 0.0f ? uu : 0.0f;  // clamped, so the casts are defined; one compare per select vectorises
+        uc = uc < Wf - 1.0f ? uc : Wf - 1.0f;
+        float vc = vv > 0.0f ? vv : 0.0f;
+        vc = vc < Hf - 1.0f ? vc : Hf - 1.0f;
+        const int cell = static_cast<int>(vc) * W + static_cast<int>(uc);
+        row_cell[j] = in ? cell : dump;
+        row_x[j] = px;
+      }
+      for (int j = 0; j < n; ++j) {
+        const int i = row_cell[j];
+        if (row_x[j] < nearest[i]) {
+          nearest[i] = row_x[j];
+          winner[i] = id;
         }
       }
     }
+  }
+  float* const x = out.x_m.data();
+  std::uint8_t* const who = out.sensor.data();
+  for (std::size_t i = 0; i < cells; ++i) {
+    x[i] = nearest[i] == std::numeric_limits<float>::infinity() ? 0.0f : nearest[i];
+    who[i] = winner[i];
   }
 }
 

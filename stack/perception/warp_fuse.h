@@ -12,6 +12,7 @@
 #include "stack/core/chair_model.h"
 #include "stack/core/depth_image.h"
 #include "stack/core/pose.h"
+#include "stack/perception/depth_lut.h"
 
 namespace copilot {
 
@@ -52,6 +53,13 @@ class WarpFuse {
   // the order their frames will be passed to fuse().
   WarpFuse(const std::vector<SensorMount>& sensors, const FusedImageParams& params = {});
 
+  // Applies sensor k's intrinsic LUT (§4.1) to the pixels fuse() reads, as they
+  // are fused: the same result as DepthLut::correct() on the whole frame first,
+  // at a quarter of the pixels (stride 2) and no extra pass. nullptr removes it.
+  // Throws std::invalid_argument if k is out of range or the LUT's size is not
+  // the sensor's.
+  void set_lut(std::size_t k, const DepthLut* lut);
+
   // Fuses one frame per sensor (same order as the constructor); a frame of the
   // wrong size is skipped and counted, never read out of bounds.
   void fuse(const std::vector<const DepthImage*>& frames, FusedDepth& out);
@@ -62,12 +70,20 @@ class WarpFuse {
   struct SensorRays {
     int width{0};
     int height{0};
+    int cols{0};                       // pixels fused per row: every stride-th
     Eigen::Vector3f origin_F;          // sensor centre in F
-    std::vector<Eigen::Vector3f> ray;  // per fused pixel (every stride-th, row-major), F frame, times depth z
+    // Per fused pixel (every stride-th in u and v, row-major), as separate
+    // arrays so the projection vectorises: the ray in F (times depth z gives
+    // the point) and the LUT's (a, b, c), (0, 0, 1) where uncorrected.
+    std::vector<float> rx, ry, rz, a, b, c;
   };
   FusedImageParams params_;
   std::vector<SensorRays> sensors_;
   FusedDepth template_;
+  std::vector<float> nearest_;          // W*H + 1: +inf where empty; the last cell takes every invalid point
+  std::vector<std::uint8_t> winner_;    // W*H + 1: which sensor's point is nearest_
+  std::vector<float> row_x_;            // one sensor row's points: forward distance, target cell
+  std::vector<int> row_cell_;
   std::uint64_t rejected_{0};
 };
 

@@ -9,6 +9,7 @@
 
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
+#include "stack/perception/depth_lut.h"
 #include "stack/perception/door_validation.h"
 #include "stack/perception/occupancy_histogram.h"
 #include "stack/perception/warp_fuse.h"
@@ -92,6 +93,64 @@ TEST(WarpFuse, AVerticalEdgeIsAVerticalColumn) {
   // And it is where the geometry says: y = 0.4 m (the box's left face) at x = 1.9 m.
   const double expected = seen.fused.column_of(1.9 - seen.fused.origin_vehicle_m.x(), 0.4);
   EXPECT_NEAR(*lo, expected, 1.5);
+}
+
+TEST(WarpFuse, AppliesEachSensorsLutAsItFuses) {
+  // Fusing raw frames with the LUTs set must give what fusing frames corrected
+  // whole by DepthLut::correct gives (that rounds to whole millimetres: 1 mm).
+  const worlds::Scenario s = doorway(0.9, -2.0, 0.2, 5.0);
+  const std::vector<DepthImage> raw = testing::render_sensors(s, testing::start_pose(s), "carmine-1.09", 0);
+  std::vector<DepthLut> luts;
+  std::vector<DepthImage> corrected = raw;
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    DepthLut lut;
+    lut.serial = "test" + std::to_string(k);
+    lut.width = raw[k].width;
+    lut.height = raw[k].height;
+    const auto n = raw[k].mm.size();
+    for (std::size_t i = 0; i < n; ++i) {  // a different quadratic per pixel and sensor, K = 0.95 ... 1.07
+      const float t = static_cast<float>((i * 7 + k * 131) % 1013) / 1013.0f - 0.5f;
+      lut.a.push_back(0.01f * t);
+      lut.b.push_back(-0.02f * t);
+      lut.c.push_back(1.0f + 0.1f * t + 0.01f * static_cast<float>(k));
+    }
+    lut.correct(corrected[k]);
+    luts.push_back(std::move(lut));
+  }
+  const auto fused = [](const std::vector<DepthImage>& frames, const std::vector<DepthLut>* with) {
+    WarpFuse fuse(chair().sensors);
+    if (with) {
+      for (std::size_t k = 0; k < with->size(); ++k) fuse.set_lut(k, &(*with)[k]);
+    }
+    std::vector<const DepthImage*> ptrs;
+    for (const auto& f : frames) ptrs.push_back(&f);
+    FusedDepth out;
+    fuse.fuse(ptrs, out);
+    return out;
+  };
+  const FusedDepth a = fused(raw, &luts);
+  const FusedDepth b = fused(corrected, nullptr);
+  const FusedDepth plain = fused(raw, nullptr);
+  ASSERT_EQ(a.x_m.size(), b.x_m.size());
+  std::size_t seen = 0, same = 0, moved = 0;
+  for (std::size_t i = 0; i < a.x_m.size(); ++i) {
+    if (b.x_m[i] == 0.0f) continue;
+    ++seen;
+    // A point corrected by up to 0.5 mm more or less may land in the next cell: compare where both have one.
+    if (a.x_m[i] != 0.0f && std::abs(a.x_m[i] - b.x_m[i]) < 0.002f) ++same;
+    if (plain.x_m[i] != 0.0f && std::abs(plain.x_m[i] - b.x_m[i]) > 0.01f) ++moved;
+  }
+  ASSERT_GT(seen, 20000u);
+  EXPECT_GT(static_cast<double>(same), 0.97 * static_cast<double>(seen));
+  EXPECT_GT(static_cast<double>(moved), 0.3 * static_cast<double>(seen)) << "the LUT should have changed the image";
+
+  // A LUT of another size, or for a sensor that is not there, is refused by name.
+  WarpFuse fuse(chair().sensors);
+  DepthLut small = luts[0];
+  small.width = 320;
+  EXPECT_THROW(fuse.set_lut(0, &small), std::invalid_argument);
+  EXPECT_THROW(fuse.set_lut(chair().sensors.size(), &luts[0]), std::invalid_argument);
+  EXPECT_NO_THROW(fuse.set_lut(0, nullptr));
 }
 
 TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
