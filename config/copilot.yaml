@@ -15,6 +15,7 @@ costmap:
   resolution_m: 0.05
   margin_m: 0.03              # the footprint polygon is lethal this close to an obstacle
   occupied_log_odds: 3        # two hits make a cell occupied: one stray return does not stop the chair
+  clear_under_footprint: true # cells under the chair are free (forgets a pedestrian who passed the near blind zone)
 
 planner:
   v_min_mps: 0.1              # the paper's defaults

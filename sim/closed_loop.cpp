@@ -201,6 +201,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     if (clock.sensor_due()) {
       const auto t0 = Clock::now();
       const auto T = physics.chair_pose();
+      if (!s.pedestrians.empty()) renderer.set_pedestrian_positions(physics.pedestrian_positions());
       for (std::size_t k = 0; k < sensors.size(); ++k) {
         if (uni(depth_faults) < s.faults.depth_drop_probability) continue;  // lost frame
         PendingFrame f;
@@ -221,7 +222,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     const auto t_other = Clock::now();
     hub.advance_to(t);
     const auto pose = physics.chair_pose2();
-    user.on_bus_tick(t, pose, *user_bus);
+    user.on_bus_tick(t, pose, *user_bus, physics.pedestrian_positions());
     double la = physics.wheel_angle_rad(Side::kLeft) * slip_gain, ra = physics.wheel_angle_rad(Side::kRight) * slip_gain;
     if (s.faults.encoder_noise_ticks > 0.0) {
       la += s.faults.encoder_noise_ticks * rad_per_tick * gauss(encoder_faults);

@@ -121,6 +121,7 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
   std::vector<std::unique_ptr<btRigidBody>> pedestrians;
   std::vector<worlds::Pedestrian> pedestrian_specs;
+  Polygon2 footprint;  // the chair's, vehicle frame
   std::unique_ptr<btMultiBody> chair;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
 
@@ -202,7 +203,7 @@ struct PhysicsWorld::Impl {
       cs.kind = CollisionShape::Kind::kCylinder;
       cs.size_m = {p.radius_m, p.radius_m, p.height_m};
       btCollisionShape* shape = make_shape(cs);
-      motion_states.push_back(std::make_unique<btDefaultMotionState>(pedestrian_transform(p, 0.0)));
+      motion_states.push_back(std::make_unique<btDefaultMotionState>(pedestrian_transform(p, worlds::pedestrian_position(p, 0.0))));
       btRigidBody::btRigidBodyConstructionInfo info(0.0, motion_states.back().get(), shape);
       auto body = std::make_unique<btRigidBody>(info);
       body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -216,8 +217,7 @@ struct PhysicsWorld::Impl {
     }
   }
 
-  static btTransform pedestrian_transform(const worlds::Pedestrian& p, double t_s) {
-    const Eigen::Vector2d xy = worlds::pedestrian_position(p, t_s);
+  static btTransform pedestrian_transform(const worlds::Pedestrian& p, const Eigen::Vector2d& xy) {
     return btTransform(btQuaternion::getIdentity(), btVector3(xy.x(), xy.y(), 0.5 * p.height_m));
   }
 
@@ -375,7 +375,10 @@ PhysicsWorld::PhysicsWorld(const worlds::Scenario& scenario, const worlds::World
   impl_->world.getSolverInfo().m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
   impl_->add_world(geometry);
   impl_->add_pedestrians(scenario);
+  impl_->footprint = chair.footprint;
   impl_->add_chair(chair, scenario.chair);
+  for (const auto& p : scenario.pedestrians) pedestrian_xy_.push_back(worlds::pedestrian_position(p, 0.0));
+  pedestrian_walked_m_.assign(scenario.pedestrians.size(), 0.0);
 }
 
 PhysicsWorld::~PhysicsWorld() = default;
@@ -400,8 +403,28 @@ void PhysicsWorld::step() {
     if (q < -travel) f -= 50.0 * m.params.caster_spring_n_per_m * (q + travel);
     mb.addJointTorque(link, f);
   }
-  for (std::size_t i = 0; i < m.pedestrians.size(); ++i) {
-    m.motion_states[i]->setWorldTransform(Impl::pedestrian_transform(m.pedestrian_specs[i], time_s_ + 1.0 / 240.0));
+  if (!m.pedestrians.empty()) {
+    // Each pedestrian takes its next step on schedule unless that step walks it into the chair.
+    const Polygon2 chair_now = m.footprint.transformed(chair_pose2());
+    const auto clearance = [&](const Eigen::Vector2d& p) {
+      return chair_now.contains(p) ? -chair_now.boundary_distance_m(p) : chair_now.boundary_distance_m(p);
+    };
+    for (std::size_t i = 0; i < m.pedestrians.size(); ++i) {
+      const worlds::Pedestrian& spec = m.pedestrian_specs[i];
+      if (time_s_ + 1.0 / 240.0 < spec.start_time_s) continue;
+      const double walked = pedestrian_walked_m_[i] + spec.speed_mps / 240.0;
+      const Eigen::Vector2d next = worlds::pedestrian_position_along(spec, walked);
+      // Looking half a metre along its path: would it pass closer than is comfortable, and closer than it is now?
+      const double keep = std::min(spec.radius_m + m.params.pedestrian_gap_m, clearance(pedestrian_xy_[i]));
+      bool blocked = false;
+      for (int k = 0; k <= 5 && !blocked; ++k) {
+        blocked = clearance(worlds::pedestrian_position_along(spec, walked + 0.1 * k)) < keep - 1e-6;
+      }
+      if (blocked) continue;  // waits
+      pedestrian_walked_m_[i] = walked;
+      pedestrian_xy_[i] = next;
+      m.motion_states[i]->setWorldTransform(Impl::pedestrian_transform(spec, next));
+    }
   }
   m.world.stepSimulation(1.0 / 240.0, 0, 1.0 / 240.0);
   time_s_ += 1.0 / 240.0;

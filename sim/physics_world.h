@@ -35,6 +35,7 @@ struct PhysicsParams {
   double caster_travel_m{0.02};           // to the end stops, each way
   double contact_distance_m{0.001}; // closer than this counts as touching
   int solver_iterations{10};       // sequential-impulse iterations per step (with plain friction rows results settle by 10)
+  double pedestrian_gap_m{0.15};   // a pedestrian waits rather than step this close to the chair (beyond its radius)
 };
 
 enum class Side { kLeft = 0, kRight = 1 };
@@ -79,6 +80,12 @@ class PhysicsWorld {
   // Accumulated drive-wheel rotation relative to the chassis since the start (rad, forward positive).
   double wheel_angle_rad(Side side) const;
   double wheel_speed_radps(Side side) const;
+  // Where each pedestrian stands now (scenario order). Pedestrians walk their
+  // paths on schedule but, like people, do not walk into the chair: one whose
+  // next half metre of path passes within PhysicsParams::pedestrian_gap_m of
+  // the chair's footprint (and closer than it is now) waits. It does not step
+  // aside for a chair that drives into it.
+  const std::vector<Eigen::Vector2d>& pedestrian_positions() const { return pedestrian_xy_; }
   // Contacts recorded so far (each begins when a pair starts touching).
   const std::vector<Contact>& contacts() const { return contacts_; }
 
@@ -89,6 +96,8 @@ class PhysicsWorld {
   WheelCommand command_;
   double time_s_{0.0};
   std::vector<Contact> contacts_;
+  std::vector<Eigen::Vector2d> pedestrian_xy_;
+  std::vector<double> pedestrian_walked_m_;
 };
 
 }  // namespace copilot::sim

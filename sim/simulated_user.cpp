@@ -14,7 +14,17 @@ void SimulatedUser::send_input(bus::CanBus& bus, bus::InputId id, bool pressed) 
   bus.send(tx_.encode(bus::InputEvent{id, pressed, mode}));
 }
 
-void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus) {
+bool SimulatedUser::someone_ahead(const Transform2<frame::World, frame::Vehicle>& pose,
+                                  const std::vector<Eigen::Vector2d>& pedestrians) const {
+  const auto T_vehicle_world = pose.inverse();
+  return std::any_of(pedestrians.begin(), pedestrians.end(), [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d q = T_vehicle_world * p;
+    return q.x() > 0.0 && q.x() < p_.yield_ahead_m && std::abs(q.y()) < p_.yield_side_m;
+  });
+}
+
+void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus,
+                                const std::vector<Eigen::Vector2d>& pedestrians) {
   while (auto f = bus.receive(0.0)) {
     bus::ChairMessage m;
     if (rx_.receive(f->frame, m) != bus::DecodeError::kNone) continue;
@@ -83,7 +93,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
             jx = std::clamp(-p_.turn_gain * face, -0.5, 0.5);
           }
         }
-      } else if (t >= hesitate_until_s_) {
+      } else if (t >= hesitate_until_s_ && !someone_ahead(pose, pedestrians)) {
         if (uni(rng_) < user_.hesitation_probability * dt) hesitate_until_s_ = t + 0.3 + 0.7 * uni(rng_);
         if (head_array) {
           want_left = err > 0.35;

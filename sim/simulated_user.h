@@ -8,6 +8,7 @@
 // grabs the joystick back a set time into the traversal.
 
 #include <cstdint>
+#include <vector>
 
 #include "stack/core/pose.h"
 #include "stack/core/rng.h"
@@ -25,6 +26,10 @@ struct SimulatedUserParams {
   double give_up_s{8.0};          // waiting this long without an icon, the user gives up
   int max_presses{5};             // after that many stops the user gives up too
   double tap_s{0.2};              // head array: a tap's press-to-release time
+  // Like a person, the user does not drive into someone: the joystick is let go
+  // while a pedestrian's centre is within this far ahead of the vehicle origin ...
+  double yield_ahead_m{1.5};
+  double yield_side_m{0.8};       // ... and this far either side of the chair's centreline
 };
 
 class SimulatedUser {
@@ -33,8 +38,10 @@ class SimulatedUser {
   SimulatedUser(const worlds::Scenario& s, double target_y_m, const SimulatedUserParams& params = {});
 
   // One bus period: reads DISPLAY frames, sends JOYSTICK (joystick profiles,
-  // every period) and INPUT_EVENT edges. pose: where the chair really is.
-  void on_bus_tick(double t_s, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus);
+  // every period) and INPUT_EVENT edges. pose: where the chair really is;
+  // pedestrians: where the people around it stand (world), which the user sees.
+  void on_bus_tick(double t_s, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus,
+                   const std::vector<Eigen::Vector2d>& pedestrians = {});
 
   const bus::Display& display() const { return display_; }
   bool gave_up() const { return gave_up_; }
@@ -45,6 +52,7 @@ class SimulatedUser {
 
  private:
   void send_input(bus::CanBus& bus, bus::InputId id, bool pressed);
+  bool someone_ahead(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
 
   worlds::UserParams user_;
   SimulatedUserParams p_;

@@ -272,8 +272,12 @@ WorldGeometry build_world(const Scenario& s) {
 }
 
 Eigen::Vector2d pedestrian_position(const Pedestrian& p, double t_s) {
+  return pedestrian_position_along(p, std::max(0.0, t_s - p.start_time_s) * p.speed_mps);
+}
+
+Eigen::Vector2d pedestrian_position_along(const Pedestrian& p, double walked_m) {
   if (p.path_m.empty()) return Eigen::Vector2d::Zero();
-  double remaining = std::max(0.0, t_s - p.start_time_s) * p.speed_mps;
+  double remaining = std::max(0.0, walked_m);
   for (std::size_t i = 1; i < p.path_m.size(); ++i) {
     const Eigen::Vector2d seg = p.path_m[i] - p.path_m[i - 1];
     const double len = seg.norm();

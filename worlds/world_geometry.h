@@ -37,8 +37,11 @@ struct WorldGeometry {
 // Builds the static world of a scenario (pedestrians are not parts: see pedestrian_position).
 WorldGeometry build_world(const Scenario& s);
 
-// Where a pedestrian stands at time t: at the first waypoint until start_time_s,
-// then walking the path at speed_mps, then standing at its end.
+// Where a pedestrian stands at time t on its schedule: at the first waypoint
+// until start_time_s, then walking the path at speed_mps, then standing at its
+// end. (In a closed-loop run pedestrians also wait for the chair: PhysicsWorld.)
 Eigen::Vector2d pedestrian_position(const Pedestrian& p, double t_s);
+// The point walked_m along the path from its first waypoint (its end beyond).
+Eigen::Vector2d pedestrian_position_along(const Pedestrian& p, double walked_m);
 
 }  // namespace copilot::worlds

@@ -266,6 +266,7 @@ struct DepthRenderer::Impl {
   bool has_chair{false};
   std::vector<worlds::Pedestrian> pedestrians;
   std::vector<Eigen::Isometry3d> pedestrian_models;
+  bool live_pedestrians{false};  // placed by set_pedestrian_positions, not by the schedule
   Eigen::Isometry3d T_world_vehicle{Eigen::Isometry3d::Identity()};
 
   Target camera;
@@ -407,11 +408,17 @@ struct DepthRenderer::Impl {
   }
 
   void set_time(double t_s) {
+    if (live_pedestrians) return;
+    std::vector<Eigen::Vector2d> xy;
+    for (const auto& p : pedestrians) xy.push_back(worlds::pedestrian_position(p, t_s));
+    place_pedestrians(xy);
+  }
+
+  void place_pedestrians(const std::vector<Eigen::Vector2d>& xy) {
     pedestrian_models.clear();
-    for (const auto& p : pedestrians) {
-      const Eigen::Vector2d xy = worlds::pedestrian_position(p, t_s);
+    for (std::size_t i = 0; i < pedestrians.size(); ++i) {
       Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-      M.translate(Eigen::Vector3d(xy.x(), xy.y(), 0.5 * p.height_m));
+      M.translate(Eigen::Vector3d(xy[i].x(), xy[i].y(), 0.5 * pedestrians[i].height_m));
       pedestrian_models.push_back(M);
     }
   }
@@ -517,6 +524,15 @@ DepthRenderer::~DepthRenderer() {
 const std::string& DepthRenderer::description() const { return impl_->description; }
 
 void DepthRenderer::set_time(double t_s) { impl_->set_time(t_s); }
+
+void DepthRenderer::set_pedestrian_positions(const std::vector<Eigen::Vector2d>& xy_m) {
+  if (xy_m.size() != impl_->pedestrians.size()) {
+    throw std::invalid_argument("depth renderer: " + std::to_string(xy_m.size()) + " pedestrian positions for " +
+                                std::to_string(impl_->pedestrians.size()) + " pedestrians");
+  }
+  impl_->live_pedestrians = true;
+  impl_->place_pedestrians(xy_m);
+}
 
 void DepthRenderer::set_chair_pose(const Transform3<frame::World, frame::Vehicle>& T) { impl_->T_world_vehicle = T.iso; }
 

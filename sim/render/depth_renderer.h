@@ -60,8 +60,12 @@ class DepthRenderer {
   // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6"
   const std::string& description() const;
 
-  // Moves the dynamic parts to time t_s (pedestrians) and the chair to T_world_vehicle.
+  // Moves the dynamic parts to time t_s (pedestrians, on their schedule) and the chair to T_world_vehicle.
   void set_time(double t_s);
+  // Places the pedestrians (scenario order) where a live simulation has them
+  // (PhysicsWorld::pedestrian_positions); from then on set_time leaves them be.
+  // Throws std::invalid_argument if the count differs from the scenario's.
+  void set_pedestrian_positions(const std::vector<Eigen::Vector2d>& xy_m);
   void set_chair_pose(const Transform3<frame::World, frame::Vehicle>& T_world_vehicle);
 
   // Renders the camera view. projector_offset_m: the projector's position in

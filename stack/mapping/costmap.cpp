@@ -22,6 +22,7 @@ void load(ParamReader& r, CostmapParams& p) {
   r.field("max_log_odds", p.max_log_odds);
   r.field("min_log_odds", p.min_log_odds);
   r.field("occupied_log_odds", p.occupied_log_odds);
+  r.field("clear_under_footprint", p.clear_under_footprint);
   r.ensure(p.resolution_m > 0.0 && p.size_m >= 10 * p.resolution_m, "size_m", "must hold at least 10 cells of resolution_m > 0");
   r.ensure(p.size_m / p.resolution_m <= 4000, "size_m", "at most 4000 cells per side");
   r.ensure(p.max_range_m > 0.0 && p.decay_m > 0.0 && p.margin_m >= 0.0, "max_range_m",
@@ -42,6 +43,14 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
   hit_stamp_.assign(cells, 0);
   distance_m_.assign(cells, static_cast<float>(params_.size_m));
   origin_m_ = Eigen::Vector2d::Constant(-0.5 * n_ * params_.resolution_m);
+  const AxisBox2 box = footprint.bounds();
+  const double half = 0.5 * params_.resolution_m;
+  for (double x = box.min_m.x(); x <= box.max_m.x(); x += half) {
+    for (double y = box.min_m.y(); y <= box.max_m.y(); y += half) {
+      const Eigen::Vector2d q(x, y);
+      if (footprint.contains(q) && footprint.boundary_distance_m(q) >= params_.resolution_m) under_.push_back(q);
+    }
+  }
   // The outline, sampled every 3/4 cell (a point obstacle between two samples is then
   // at most 0.9 cm nearer the outline than the nearer sample says at the 3 cm margin).
   const auto& v = footprint.vertices();
@@ -175,6 +184,15 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
     if (c.hit) mark(c.x, c.y);
   }
   for (const RayEnd& c : ends) trace(c.x0, c.y0, c.x, c.y, c.hit);
+  if (params_.clear_under_footprint) {
+    for (const Eigen::Vector2d& q : under_) {
+      int ix = 0, iy = 0;
+      if (!cell_of(T * q, ix, iy)) continue;
+      const auto i = static_cast<std::size_t>(index(ix, iy));
+      seen_[i] = 1;
+      log_odds_[i] = static_cast<std::int8_t>(params_.min_log_odds);
+    }
+  }
   refresh();
 }
 

@@ -31,6 +31,10 @@ struct CostmapParams {
   int max_log_odds{6};            // clamp (so a moved obstacle clears in a few frames)
   int min_log_odds{-4};
   int occupied_log_odds{3};       // a cell is occupied from this log-odds on: two hits (one stray return is not)
+  // Cells under the chair (one cell inside the footprint's outline) are set free
+  // at every scan: the chair stands there, so nothing else can. This forgets a
+  // pedestrian who walked through the sensors' near blind zone, which no ray can clear.
+  bool clear_under_footprint{true};
 };
 void load(ParamReader& r, CostmapParams& p);
 
@@ -56,7 +60,8 @@ class RollingCostmap {
   // Rolls the grid (whole cells) so that it stays centred near p_odom; cells
   // that enter are unknown.
   void recenter(const Eigen::Vector2d& p_odom);
-  // Marks and clears one scan taken at pose T_odom_vehicle, then refreshes the
+  // Marks and clears one scan taken at pose T_odom_vehicle (and, with
+  // clear_under_footprint, the cells under the chair there), then refreshes the
   // distance field. Recenters first. Hits are marked before any ray clears, and a
   // ray never clears a cell another ray of the same scan ends in: a thin obstacle
   // seen at a grazing angle (a door leaf edge-on) is not wiped by the rays passing it.
@@ -109,6 +114,7 @@ class RollingCostmap {
   std::vector<RayEnd> ends_;  // reused per scan
   std::vector<float> distance_m_;
   std::vector<Eigen::Vector2d> outline_;
+  std::vector<Eigen::Vector2d> under_;  // vehicle frame: points a cell or more inside the footprint, every half cell
 };
 
 }  // namespace copilot

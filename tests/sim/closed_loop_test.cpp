@@ -117,6 +117,26 @@ TEST(ClosedLoop, ABlockedOpeningStopsTheChairWithoutContact) {
   EXPECT_NE(r.outcome, Outcome::kSuccess) << r.detail;
 }
 
+TEST(ClosedLoop, TheUserLetsGoForSomeoneAhead) {
+  // Someone strolls ahead of the chair, the way it is going, then turns off to the side, while
+  // the user drives up to the door before it is offered. A user who did not look would drive
+  // into their back (checked with the yield turned off): pedestrians do not look behind them.
+  worlds::Scenario s = doorway(0.95, -5.0, 0.0, 0.0);
+  worlds::Pedestrian p;
+  p.start_time_s = 0.0;
+  p.speed_mps = 0.3;
+  p.path_m = {{-4.0, 0.0}, {-3.2, 0.0}, {-3.2, 4.0}};
+  s.pedestrians.push_back(p);
+  EpisodeParams blind = fast();
+  blind.user.yield_ahead_m = 0.0;
+  const EpisodeResult hit = run_episode(s, chair(), blind);
+  EXPECT_TRUE(hit.pedestrian_contact) << "the crossing should be a real threat: " << hit.detail;
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_FALSE(r.pedestrian_contact) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+}
+
 TEST(ClosedLoop, SameScenarioSameEpisode) {
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
   s.faults.can.drop_probability = 0.05;

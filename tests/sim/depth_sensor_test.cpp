@@ -92,6 +92,27 @@ TEST(DepthRenderer, IdealDepthAgreesWithBulletRayCasts) {
   EXPECT_GE(agree, static_cast<int>(0.98 * compared));  // the rest straddle an edge between two pixels' centres
 }
 
+TEST(DepthRenderer, PedestriansStandWhereTheSimulationPutsThem) {
+  // On its schedule the pedestrian is 8 m off to the side; placed live, it stands 2 m ahead.
+  worlds::Scenario s;
+  worlds::Pedestrian p;
+  p.radius_m = 0.25;
+  p.path_m = {{2.0, 8.0}, {2.0, 9.0}};
+  s.pedestrians.push_back(p);
+  const worlds::WorldGeometry g = wall_world(5.0);
+  DepthRenderer renderer(s, g, nullptr);
+  SimulatedDepthSensor sensor(renderer, left(), only("ideal"), 1);
+  const auto centre_mm = [&] {
+    DepthImage d;
+    sensor.capture_at(facing_x(), 3.0, 0, d);
+    return d.at(d.width / 2, d.height / 2);
+  };
+  EXPECT_NEAR(centre_mm(), 5000, 2);  // the wall
+  renderer.set_pedestrian_positions({Eigen::Vector2d(2.0, 0.0)});
+  EXPECT_NEAR(centre_mm(), 1750, 2);  // the pedestrian's near side, and set_time no longer moves it
+  EXPECT_THROW(renderer.set_pedestrian_positions({}), std::invalid_argument);
+}
+
 TEST(StructuredLight, WallNoiseMatchesTheModelAndSitsOnQuantisationLevels) {
   StructuredLightParams p = only("carmine-1.09");
   p.distortion = DistortionModel::kNone;

@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "stack/io/chair_protocol.h"
+#include "sim/physics_world.h"
 #include "worlds/scenario.h"
+#include "worlds/world_geometry.h"
 #include "tests/support/sim_fixtures.h"
 
 namespace copilot::sim {
@@ -160,18 +162,35 @@ TEST(DriveEpisode, CentredChairPasses82cmOpeningOffsetOneTouchesTheJamb) {
   EXPECT_NEAR(c.position_m.x(), 0.0, 0.05);
 }
 
-TEST(DriveEpisode, APedestrianWalkingIntoTheChairIsRecordedAsAContact) {
+TEST(DriveEpisode, APedestrianWaitsForAParkedChairInsteadOfWalkingIntoIt) {
   worlds::Scenario s = open_floor();
   worlds::Pedestrian p;
   p.start_time_s = 1.0;
   p.speed_mps = 1.0;
-  p.path_m = {{0.0, 3.0}, {0.0, -3.0}};
+  p.path_m = {{0.0, 3.0}, {0.0, -3.0}};  // straight through the chair's side
   s.pedestrians.push_back(p);
-  const DriveResult r = run_drive(s, chair(), constant(0.0, 0.0, 6.0), options(6.0));
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  PhysicsWorld world(s, g, chair());
+  for (int i = 0; i < 6 * 240; ++i) world.step();
+  EXPECT_TRUE(world.contacts().empty()) << world.contacts().front().other;
+  // It stopped short of the chair's side (y = 0.305) by its radius, the 15 cm gap and the half
+  // metre it looks ahead, within a step.
+  ASSERT_EQ(world.pedestrian_positions().size(), 1u);
+  const Eigen::Vector2d at = world.pedestrian_positions()[0];
+  EXPECT_NEAR(at.x(), 0.0, 1e-9);
+  EXPECT_NEAR(at.y(), 0.305 + 0.25 + 0.15 + 0.5, 0.03);
+}
+
+TEST(DriveEpisode, AChairDrivingIntoAPedestrianIsRecordedAsAContact) {
+  // A pedestrian stands 2 m ahead (it starts walking only after the run); the chair drives into it.
+  worlds::Scenario s = open_floor();
+  worlds::Pedestrian p;
+  p.start_time_s = 100.0;
+  p.path_m = {{2.0, 0.0}, {2.0, 3.0}};
+  s.pedestrians.push_back(p);
+  const DriveResult r = run_drive(s, chair(), constant(0.4, 0.4, 8.0), options(8.0));
   ASSERT_FALSE(r.contacts.empty());
   EXPECT_EQ(r.contacts.front().other, "pedestrian_0");
-  // The pedestrian (radius 0.25) reaches the chair's side (y = 0.305) after ~2.45 m.
-  EXPECT_NEAR(r.contacts.front().t_s, 1.0 + (3.0 - 0.305 - 0.25), 0.15);
 }
 
 TEST(DriveEpisode, SameScenarioTwiceIsBitIdentical) {

@@ -59,6 +59,30 @@ TEST(Costmap, AMovedObstacleIsClearedByLaterRays) {
   EXPECT_EQ(far.state_at({4.2, 0.0}), CellState::kUnknown);
 }
 
+TEST(Costmap, WhatTheChairDroveOntoIsForgottenWhatIsBesideItIsNot) {
+  // Someone seen 0.62 m ahead (then in the near blind zone, so no ray clears them) and a wall
+  // 0.1 m beside the chair's side. The chair moves 0.6 m forward: the cells it now stands on
+  // are free; the wall beside it and its own blind zone ahead keep what was seen.
+  CostmapParams p;
+  RollingCostmap map(p, chair_footprint());
+  ObstacleScan seen = fan(0.62, true, 0.05, 5);
+  seen.rays.push_back({Eigen::Vector2d::Zero(), Eigen::Vector2d(0.3, 0.42), true});
+  for (int i = 0; i < 2; ++i) map.update(seen, Pose{});
+  ASSERT_EQ(map.state_at({0.62, 0.0}), CellState::kOccupied);
+  ASSERT_EQ(map.state_at({0.3, 0.42}), CellState::kOccupied);
+  const Pose ahead(0.6, 0.0, 0.0);
+  map.update(ObstacleScan{}, ahead);  // nothing seen: only what the chair stands on changes
+  EXPECT_EQ(map.state_at({0.62, 0.0}), CellState::kFree);
+  EXPECT_FALSE(map.footprint_collides(ahead));
+  EXPECT_EQ(map.state_at({0.3, 0.42}), CellState::kOccupied);  // 0.115 m outside the footprint's side
+  // With the clearing off, the cell stays (and the chair would be stuck on it).
+  p.clear_under_footprint = false;
+  RollingCostmap keep(p, chair_footprint());
+  for (int i = 0; i < 2; ++i) keep.update(seen, Pose{});
+  keep.update(ObstacleScan{}, ahead);
+  EXPECT_EQ(keep.state_at({0.62, 0.0}), CellState::kOccupied);
+}
+
 TEST(Costmap, FootprintIsLethalExactlyWhereThePolygonTouchesAnObstacle) {
   RollingCostmap map({}, chair_footprint());
   map.set_occupied({1.0, 0.0}, true);  // cell [1.00, 1.05) x [0, 0.05)
