@@ -144,11 +144,12 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
       r.relative_yaw_rad = wrap_angle(-T2.yaw_rad);  // the true normal is world +x
       r.in_range = r.distance_m >= params.min_distance_m && r.distance_m <= params.max_distance_m &&
                    std::abs(r.relative_yaw_rad) <= DoorValidationParams{}.max_yaw_rad;
-      // Visible: each jamb edge seen by some sensor over most of its height.
+      // Visible: each jamb edge, and the wall beside it, seen by some sensor over most of its height.
       if (!g.clear_opening.empty()) {
         const AxisBox2 b = g.clear_opening.bounds();
         r.visible = true;
-        for (const double y : {b.min_m.y(), b.max_m.y()}) {
+        for (const double y : {b.min_m.y(), b.max_m.y(), b.min_m.y() - params.wall_beside_m,
+                               b.max_m.y() + params.wall_beside_m}) {
           int seen = 0;
           for (double z = 0.3; z <= 1.5; z += 0.1) {
             bool any = false;

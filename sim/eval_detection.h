@@ -25,6 +25,10 @@ struct EvalDetectionParams {
   double min_distance_m{1.0};  // poses whose door distance lies in [min, max] count towards recall
   double max_distance_m{3.0};
   double match_m{0.3};         // a detection this close to the true opening is the right door
+  // A door counts as visible when each jamb edge, and the wall for this far
+  // beyond it, are in some sensor's view over most of their height: a jamb is
+  // a depth step, seen only with something beside it (0: the edge alone).
+  double wall_beside_m{0.15};
   StructuredLightParams sensor;
   // If set, a top-down picture of every missed or wrong pose goes here: the world, the chair,
   // each column's boundary, and every opening found with why it was rejected.

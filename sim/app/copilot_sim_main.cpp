@@ -248,8 +248,10 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
 }
 
 int cmd_eval_detection(const std::string& dir, const std::string& detector, const std::string& json_path,
-                       const std::string& pictures_dir, const std::string& urdf, const sim::StructuredLightParams& params) {
+                       const std::string& pictures_dir, const std::string& urdf, const sim::StructuredLightParams& params,
+                       double wall_beside_m) {
   sim::EvalDetectionParams ep;
+  ep.wall_beside_m = wall_beside_m;
   ep.detector = sim::parse_detector(detector, "--detector");
   if (!pictures_dir.empty()) {
     std::error_code ec;
@@ -273,6 +275,7 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
               sim::name(ep.detector), params.preset.c_str());
   std::printf("  recall, door in view at %.0f-%.0f m: %d / %d = %.1f %%\n", ep.min_distance_m, ep.max_distance_m, s.true_positives,
               s.positives_in_range, 100.0 * s.recall());
+  std::printf("    (in view: both jamb edges and %.0f cm of wall beside each, --wall-beside)\n", 100.0 * ep.wall_beside_m);
   std::printf("  false positives:          %d (wrong opening or no door there)\n", s.false_positives);
   std::printf("  impassable scenes offered: %d of %d poses\n", s.negatives_offered, s.negatives);
   std::printf("  median |error|: width %.1f cm, centre %.1f cm, yaw %.1f deg\n", 100 * s.median_width_error_m,
@@ -354,6 +357,7 @@ int main(int argc, char** argv) {
   std::string sensor = "left";
   double time_s = 0.0;
   std::string preset = "carmine-1.09";
+  double wall_beside_m = sim::EvalDetectionParams{}.wall_beside_m;
   std::string sensor_config;
   std::string distortion;
   std::uint64_t frame = 0;
@@ -395,6 +399,7 @@ int main(int argc, char** argv) {
   eval->add_option("--json", json_path, "write the summary and every pose's result as JSON");
   eval->add_option("--pictures", pictures_dir, "draw every missed or wrong pose, and every door found more than 5 cm off in width or centre or 5 deg in yaw, here (PNG): from above (world, chair, column boundaries, openings and why each was rejected) and the fused image");
   eval->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
+  eval->add_option("--wall-beside", wall_beside_m, "a door counts towards recall when each jamb edge and the wall this far (m) beyond it are in view (0: the edges alone)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
 
   std::string stack_config;
@@ -421,7 +426,7 @@ int main(int argc, char** argv) {
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);
-    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, pictures_dir, urdf, sensor_params(preset, "", ""));
+    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, pictures_dir, urdf, sensor_params(preset, "", ""), wall_beside_m);
     if (*render) return cmd_render(scenario, sensor, time_s, out_dir, urdf, sensor_params(preset, sensor_config, distortion), frame);
     if (*wall) {
       return cmd_wall_capture(sensor, depths, tilt_deg, frames, out_dir, urdf, sensor_params(preset, sensor_config, distortion),

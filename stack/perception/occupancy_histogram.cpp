@@ -275,6 +275,34 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
   constexpr double kMaxJambDepthDifference_m = 1.3;
   std::vector<DoorwayGap> gaps;
   const auto n = c.size();
+  // Each jamb: the median depth of the valid columns beside the opening, on the edge column's ray.
+  const auto jamb = [&](std::size_t edge, int step) {
+    std::vector<double> xs;
+    const long first = static_cast<long>(edge) + step * p.jamb_skip_columns;
+    for (long k = first; k >= 0 && k < static_cast<long>(n) && xs.size() < static_cast<std::size_t>(p.jamb_columns);
+         k += step) {
+      const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
+      if (b.valid && std::abs(b.x_m - c[edge].x_m) < p.jump_m) xs.push_back(b.x_m);
+    }
+    if (xs.empty()) xs.push_back(c[edge].x_m);
+    // The nearest face beside the opening (casing or wall), not the reveal behind it: a low percentile.
+    std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 5), xs.end());
+    const double x = xs[xs.size() / 5];
+    return Eigen::Vector2d(x, c[edge].y_m);
+  };
+  const auto add = [&](std::size_t left, std::size_t right) {
+    DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
+    refine_to_door_line(gap, c, p.door_line);
+    gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m);
+    gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m);
+    narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
+    // Gaps beside one door (holes in a leaf's sparse returns) can settle on the same jambs.
+    const bool repeated = std::any_of(gaps.begin(), gaps.end(), [&](const DoorwayGap& o) {
+      return o.left_column == gap.left_column && o.right_column == gap.right_column;
+    });
+    if (!repeated) gaps.push_back(gap);
+  };
+  std::vector<std::size_t> stepped_left, stepped_right;  // the jambs of the openings found by the first pass
   for (std::size_t left = 0; left + 1 < n; ++left) {
     const ColumnBoundary& bl = c[left];
     if (!bl.valid) continue;
@@ -290,32 +318,41 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       inside = b.x_m;
     }
     if (right >= n) break;  // the opening runs off the image: its other side is not seen
-    // Each jamb: the median depth of the valid columns beside the opening, on the edge column's ray.
-    const auto jamb = [&](std::size_t edge, int step) {
-      std::vector<double> xs;
-      const long first = static_cast<long>(edge) + step * p.jamb_skip_columns;
-      for (long k = first; k >= 0 && k < static_cast<long>(n) && xs.size() < static_cast<std::size_t>(p.jamb_columns);
-           k += step) {
-        const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
-        if (b.valid && std::abs(b.x_m - c[edge].x_m) < p.jump_m) xs.push_back(b.x_m);
-      }
-      if (xs.empty()) xs.push_back(c[edge].x_m);
-      // The nearest face beside the opening (casing or wall), not the reveal behind it: a low percentile.
-      std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 5), xs.end());
-      const double x = xs[xs.size() / 5];
-      return Eigen::Vector2d(x, c[edge].y_m);
-    };
-    DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
-    refine_to_door_line(gap, c, p.door_line);
-    gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m);
-    gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m);
-    narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
-    // Gaps beside one door (holes in a leaf's sparse returns) can settle on the same jambs.
-    const bool repeated = std::any_of(gaps.begin(), gaps.end(), [&](const DoorwayGap& o) {
-      return o.left_column == gap.left_column && o.right_column == gap.right_column;
-    });
-    if (!repeated) gaps.push_back(gap);
+    add(left, right);
+    stepped_left.push_back(left);
+    stepped_right.push_back(right);
     left = right - 1;
+  }
+  // Openings with a depth step on one side only: a leaf swung in along the other
+  // jamb that nearly meets the far side recedes smoothly from that jamb. From the
+  // stepped jamb, walking across the opening, it ends at the first boundary a
+  // jump nearer than the deepest seen through it (on the leaf); refine_to_door_line
+  // then walks along the wall line to the jamb. Both directions; starts the first
+  // pass used are skipped, and a gap that settles on known jambs is dropped.
+  const auto stepped = [](const std::vector<std::size_t>& v, std::size_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
+  for (const int dir : {-1, +1}) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t s0 = dir > 0 ? i : n - 1 - i;  // the stepped jamb
+      const long next = static_cast<long>(s0) + dir;
+      if (!c[s0].valid || next < 0 || next >= static_cast<long>(n)) continue;
+      const ColumnBoundary& bn = c[static_cast<std::size_t>(next)];
+      if (bn.valid && bn.x_m < c[s0].x_m + p.jump_m) continue;
+      if (stepped(dir > 0 ? stepped_left : stepped_right, s0)) continue;
+      double deepest = -1e9;
+      long end = -1;
+      for (long k = next; k >= 0 && k < static_cast<long>(n); k += dir) {
+        const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
+        if (!b.valid) continue;
+        if (b.x_m + p.jump_m < deepest && b.x_m < c[s0].x_m + kMaxJambDepthDifference_m) {
+          end = k;
+          break;
+        }
+        deepest = std::max(deepest, b.x_m);
+      }
+      if (end < 0) continue;  // its other side is not seen
+      const auto e = static_cast<std::size_t>(end);
+      add(std::min(s0, e), std::max(s0, e));
+    }
   }
   return gaps;
 }

@@ -73,7 +73,10 @@ struct DoorwayGap {
 };
 
 // The openings in a row of column boundaries: runs of columns without a
-// boundary, or with one farther than both sides by more than jump_m. Each
+// boundary, or with one farther than both sides by more than jump_m; then,
+// walking across from a jamb with a depth step on one side only, up to the
+// first boundary jump_m nearer than the deepest seen through the opening (a
+// leaf swung in along the other jamb recedes from it without a step). Each
 // jamb's lateral position is where the last column before the opening meets
 // it; its depth is the near (20th-percentile) depth of the jamb_columns
 // columns beside it: seen at an angle, the doorway's reveal shows there, behind

@@ -13,6 +13,7 @@
 #include "stack/perception/door_validation.h"
 #include "stack/perception/occupancy_histogram.h"
 #include "stack/perception/warp_fuse.h"
+#include "worlds/generator.h"
 #include "worlds/world_geometry.h"
 #include "tests/support/sim_fixtures.h"
 
@@ -151,6 +152,22 @@ TEST(WarpFuse, AppliesEachSensorsLutAsItFuses) {
   EXPECT_THROW(fuse.set_lut(0, &small), std::invalid_argument);
   EXPECT_THROW(fuse.set_lut(chair().sensors.size(), &luts[0]), std::invalid_argument);
   EXPECT_NO_THROW(fuse.set_lut(0, nullptr));
+}
+
+TEST(DoorDetection, AnOpeningWithADepthStepOnOneSideOnly) {
+  // Generated doors (paper seeds 11 and 12, from their start poses) whose opening shows a depth
+  // step at one jamb only: at the other the boundaries recede smoothly, along a leaf or a reveal
+  // seen at an angle. find_gaps missed them until it also walked across from the stepped jamb.
+  for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{11, 86}, std::pair<std::uint64_t, int>{12, 82}}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, seed, index);
+    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+    const Seen seen = look(s);
+    ASSERT_TRUE(seen.door.has_value()) << s.name << " of seed " << seed << ":" << why(seen);
+    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05) << s.name;
+    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05) << s.name;
+    EXPECT_NEAR(centre.x(), 0.0, 0.05) << s.name;
+  }
 }
 
 TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
