@@ -50,84 +50,121 @@ bool walls_beside(const DoorwayGap& g, const Eigen::Vector2d& normal, int width_
   return aligned > 0;
 }
 
+// One ray-traced column of an opening: did something stand in the passage, and
+// where along the door line (0 at the left jamb, 1 at the right).
+struct TracedColumn {
+  int u;
+  bool blocked;
+  double along;
+};
+
+DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p, double floor_z_F,
+                           std::vector<TracedColumn>& traced) {
+  traced.clear();
+  const Eigen::Vector2d origin = d.origin_vehicle_m.head<2>();
+  DoorCandidate c;
+  DoorDetection& door = c.door;
+  door.left_m = g.left_m + origin;
+  door.right_m = g.right_m + origin;
+  const Eigen::Vector2d across = g.left_m - g.right_m;  // right jamb to left jamb
+  door.width_m = across.norm();
+  door.centre_m = 0.5 * (door.left_m + door.right_m);
+  door.normal = Eigen::Vector2d(across.y(), -across.x()).normalized();  // rotate -90 deg: away from the chair
+  if (door.normal.x() < 0.0) door.normal = -door.normal;
+  door.yaw_rad = std::atan2(door.normal.y(), door.normal.x());
+  if (door.width_m < p.min_width_m) {
+    c.rejection = DoorRejection::kTooNarrow;
+  } else if (door.width_m > p.max_width_m) {
+    c.rejection = DoorRejection::kTooWide;
+  } else if (std::abs(door.yaw_rad) > p.max_yaw_rad) {
+    c.rejection = DoorRejection::kYaw;
+  } else if (!walls_beside(g, door.normal, d.width, p)) {
+    c.rejection = DoorRejection::kNoWall;
+  } else {
+    // Ray trace through the opening: every column between the jambs must see
+    // nothing standing closer than one chair length past the sill line.
+    // An obstacle is something with height: isolated flying pixels at the
+    // jambs' edges (mixed depths between jamb and background) do not block.
+    int free = 0, total = 0, thin = 0, middle = 0;
+    const int span = g.right_column - g.left_column;
+    const int margin = static_cast<int>(p.edge_margin_fraction * span);
+    std::vector<float> band;
+    band.reserve(static_cast<std::size_t>(d.height));
+    for (int u = g.left_column + 1; u < g.right_column; ++u) {
+      const double t = static_cast<double>(u - g.left_column) / (g.right_column - g.left_column);
+      const Eigen::Vector2d sill = g.left_m + t * (g.right_m - g.left_m);  // F frame
+      band.clear();
+      for (int v = 0; v < d.height; ++v) {
+        const float x = d.at(u, v);
+        if (x <= 0.0f) continue;
+        const double h = d.z_at(v, x) - floor_z_F;
+        if (h < p.floor_height_m || h > p.ceiling_height_m) continue;
+        band.push_back(x);
+      }
+      std::sort(band.begin(), band.end());
+      double nearest = 1e9;
+      for (std::size_t i = 0, j = 0; i < band.size(); ++i) {
+        // Pixels within obstacle_depth_m behind band[i], and the height they stand.
+        while (j < band.size() && band[j] < band[i] + p.obstacle_depth_m) ++j;
+        double height = 0.0;
+        for (std::size_t k = i; k < j; ++k) height += band[k] / d.fy_px;
+        if (height >= p.min_obstacle_height_m) {
+          nearest = band[i];
+          break;
+        }
+      }
+      // Past the sill by free_depth_m along the door normal, measured along the ray's forward axis.
+      const double needed = sill.x() + p.free_depth_m * door.normal.x();
+      double along = t;
+      if (nearest <= needed) {
+        // What stops the ray blocks the passage only if it stands in it, between the jambs: a reveal
+        // or a leaf at its hinge, seen through the opening's edge columns, stands beside it.
+        along = (Eigen::Vector2d(nearest, d.y_at(u, nearest)) - g.left_m).dot(g.right_m - g.left_m) /
+                (door.width_m * door.width_m);
+        if (along <= p.corridor_margin_m / door.width_m || along >= 1.0 - p.corridor_margin_m / door.width_m) continue;
+      }
+      ++total;
+      free += nearest > needed ? 1 : 0;
+      traced.push_back({u, nearest <= needed, along});
+      if (u > g.left_column + margin && u < g.right_column - margin) {
+        ++middle;
+        int inside = 0;
+        for (const float x : band) inside += (x > sill.x() - p.thin_obstacle_lead_m && x < needed) ? 1 : 0;
+        thin += inside >= 1 ? 1 : 0;
+      }
+    }
+    if (middle > 0 && thin >= p.thin_obstacle_fraction * middle) free = 0;
+    if (total == 0 || free < p.min_free_fraction * total) c.rejection = DoorRejection::kBlocked;
+  }
+  return c;
+}
+
 }  // namespace
 
 std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, const FusedDepth& d,
                                           const DoorValidationParams& p, double floor_z_F) {
   std::vector<DoorCandidate> out;
-  const Eigen::Vector2d origin = d.origin_vehicle_m.head<2>();
+  std::vector<TracedColumn> traced, retraced;
   for (const DoorwayGap& g : gaps) {
-    DoorCandidate c;
-    DoorDetection& door = c.door;
-    door.left_m = g.left_m + origin;
-    door.right_m = g.right_m + origin;
-    const Eigen::Vector2d across = g.left_m - g.right_m;  // right jamb to left jamb
-    door.width_m = across.norm();
-    door.centre_m = 0.5 * (door.left_m + door.right_m);
-    door.normal = Eigen::Vector2d(across.y(), -across.x()).normalized();  // rotate -90 deg: away from the chair
-    if (door.normal.x() < 0.0) door.normal = -door.normal;
-    door.yaw_rad = std::atan2(door.normal.y(), door.normal.x());
-    if (door.width_m < p.min_width_m) {
-      c.rejection = DoorRejection::kTooNarrow;
-    } else if (door.width_m > p.max_width_m) {
-      c.rejection = DoorRejection::kTooWide;
-    } else if (std::abs(door.yaw_rad) > p.max_yaw_rad) {
-      c.rejection = DoorRejection::kYaw;
-    } else if (!walls_beside(g, door.normal, d.width, p)) {
-      c.rejection = DoorRejection::kNoWall;
-    } else {
-      // Ray trace through the opening: every column between the jambs must see
-      // nothing standing closer than one chair length past the sill line.
-      // An obstacle is something with height: isolated flying pixels at the
-      // jambs' edges (mixed depths between jamb and background) do not block.
-      int free = 0, total = 0, thin = 0, middle = 0;
-      const int span = g.right_column - g.left_column;
-      const int margin = static_cast<int>(p.edge_margin_fraction * span);
-      std::vector<float> band;
-      band.reserve(static_cast<std::size_t>(d.height));
-      for (int u = g.left_column + 1; u < g.right_column; ++u) {
-        const double t = static_cast<double>(u - g.left_column) / (g.right_column - g.left_column);
-        const Eigen::Vector2d sill = g.left_m + t * (g.right_m - g.left_m);  // F frame
-        band.clear();
-        for (int v = 0; v < d.height; ++v) {
-          const float x = d.at(u, v);
-          if (x <= 0.0f) continue;
-          const double h = d.z_at(v, x) - floor_z_F;
-          if (h < p.floor_height_m || h > p.ceiling_height_m) continue;
-          band.push_back(x);
-        }
-        std::sort(band.begin(), band.end());
-        double nearest = 1e9;
-        for (std::size_t i = 0, j = 0; i < band.size(); ++i) {
-          // Pixels within obstacle_depth_m behind band[i], and the height they stand.
-          while (j < band.size() && band[j] < band[i] + p.obstacle_depth_m) ++j;
-          double height = 0.0;
-          for (std::size_t k = i; k < j; ++k) height += band[k] / d.fy_px;
-          if (height >= p.min_obstacle_height_m) {
-            nearest = band[i];
-            break;
-          }
-        }
-        // Past the sill by free_depth_m along the door normal, measured along the ray's forward axis.
-        const double needed = sill.x() + p.free_depth_m * door.normal.x();
-        if (nearest <= needed) {
-          // What stops the ray blocks the passage only if it stands in it, between the jambs: a reveal
-          // or a leaf at its hinge, seen through the opening's edge columns, stands beside it.
-          const double along = (Eigen::Vector2d(nearest, d.y_at(u, nearest)) - g.left_m).dot(g.right_m - g.left_m) /
-                           (door.width_m * door.width_m);
-          if (along <= p.corridor_margin_m / door.width_m || along >= 1.0 - p.corridor_margin_m / door.width_m) continue;
-        }
-        ++total;
-        free += nearest > needed ? 1 : 0;
-        if (u > g.left_column + margin && u < g.right_column - margin) {
-          ++middle;
-          int inside = 0;
-          for (const float x : band) inside += (x > sill.x() - p.thin_obstacle_lead_m && x < needed) ? 1 : 0;
-          thin += inside >= 1 ? 1 : 0;
-        }
+    DoorCandidate c = validate_gap(g, d, p, floor_z_F, traced);
+    // Blocked only beside the jambs (a leaf swung towards the chair, seen at a grazing angle,
+    // leaves too few returns to be a column boundary, but enough to stop the ray trace): the
+    // clear opening runs between the blocked edges. It is validated again, narrowed to them.
+    if (c.rejection == DoorRejection::kBlocked && !traced.empty()) {
+      std::size_t l = 0, r = traced.size();
+      double left_t = 0.0, right_t = 1.0;
+      while (l < r && traced[l].blocked) left_t = std::max(left_t, traced[l++].along);
+      while (r > l && traced[r - 1].blocked) right_t = std::min(right_t, traced[--r].along);
+      if ((l > 0 || r < traced.size()) && right_t - left_t > 0.0) {
+        DoorwayGap narrowed = g;
+        const Eigen::Vector2d across = g.right_m - g.left_m;
+        narrowed.left_m = g.left_m + std::clamp(left_t, 0.0, 1.0) * across;
+        narrowed.right_m = g.left_m + std::clamp(right_t, 0.0, 1.0) * across;
+        if (l > 0) narrowed.left_column = traced[l - 1].u;
+        if (r < traced.size()) narrowed.right_column = traced[r].u;
+        DoorCandidate again = validate_gap(narrowed, d, p, floor_z_F, retraced);
+        if (again.rejection == DoorRejection::kNone) c = again;
       }
-      if (middle > 0 && thin >= p.thin_obstacle_fraction * middle) free = 0;
-      if (total == 0 || free < p.min_free_fraction * total) c.rejection = DoorRejection::kBlocked;
     }
     out.push_back(c);
   }

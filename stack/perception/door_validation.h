@@ -56,7 +56,10 @@ struct DoorCandidate {
   DoorRejection rejection{DoorRejection::kNone};
 };
 
-// Validates every gap; candidates come back in the order of `gaps`.
+// Validates every gap; candidates come back in the order of `gaps`. A gap whose
+// ray trace is blocked only in runs of columns beside its jambs is validated
+// again, narrowed to the blocked edges (a leaf swung towards the chair at a
+// grazing angle stops the rays, though too few of its returns made a boundary).
 std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, const FusedDepth& depth,
                                           const DoorValidationParams& params, double floor_z_F);
 

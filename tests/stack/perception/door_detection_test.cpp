@@ -170,6 +170,20 @@ TEST(DoorDetection, AnOpeningWithADepthStepOnOneSideOnly) {
   }
 }
 
+TEST(DoorDetection, ALeafSwungTowardsTheChairAtAGrazingAngleNarrowsTheOpening) {
+  // paper_00051 of seed 12 from its start pose (2.6 m out, 12 deg off): the leaf, swung towards
+  // the chair at the right jamb, is seen at so grazing an angle that no column sees enough of it
+  // to make a boundary, so the gap runs past it; the ray trace is blocked beside the right jamb
+  // only, and the door is validated again between the blocked edges, at its clear width.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 12, 51);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05);
+}
+
 TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
   // Head-on and moderately oblique views with both jambs in the sensors' fields of view.
   for (const auto& [width, x, y, yaw] : {std::tuple{0.90, -2.0, 0.0, 0.0}, std::tuple{0.85, -1.6, 0.3, 10.0},
