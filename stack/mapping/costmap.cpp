@@ -41,7 +41,6 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
   log_odds_.assign(cells, 0);
   seen_.assign(cells, 0);
   hit_stamp_.assign(cells, 0);
-  miss_stamp_.assign(cells, 0);
   distance_m_.assign(cells, static_cast<float>(params_.size_m));
   origin_m_ = Eigen::Vector2d::Constant(-0.5 * n_ * params_.resolution_m);
   const AxisBox2 box = footprint.bounds();
@@ -109,7 +108,6 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
   log_odds_.swap(lo);
   seen_.swap(seen);
   std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
-  std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
   origin_m_ += Eigen::Vector2d(sx, sy) * params_.resolution_m;
 }
 
@@ -142,8 +140,7 @@ void RollingCostmap::trace(int x0, int y0, int x1, int y1, bool hit) {
     if (x >= 0 && y >= 0 && x < n_ && y < n_ && !(last && hit)) {
       const auto i = static_cast<std::size_t>(index(x, y));
       seen_[i] = 1;
-      if (hit_stamp_[i] != scan_ && miss_stamp_[i] != scan_) {  // one miss per cell per scan
-        miss_stamp_[i] = scan_;
+      if (hit_stamp_[i] != scan_) {
         log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] - params_.miss_weight, params_.min_log_odds, params_.max_log_odds));
       }
     }
@@ -164,7 +161,6 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
   recenter(T.translation_m);
   if (++scan_ == 0) {  // the stamp wrapped (after 4e9 scans): start over
     std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
-    std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
     scan_ = 1;
   }
   // Rays clipped to the range, as cells; hits first, then the clearing.

@@ -62,11 +62,9 @@ class RollingCostmap {
   void recenter(const Eigen::Vector2d& p_odom);
   // Marks and clears one scan taken at pose T_odom_vehicle (and, with
   // clear_under_footprint, the cells under the chair there), then refreshes the
-  // distance field. Recenters first. Hits are marked before any ray clears, a
-  // ray never clears a cell another ray of the same scan ends in, and a cell is
-  // cleared at most once per scan however many rays cross it: a thin obstacle
-  // (a door leaf edge-on) is not wiped by the rays grazing past it in a frame
-  // that happens to miss it.
+  // distance field. Recenters first. Hits are marked before any ray clears, and a
+  // ray never clears a cell another ray of the same scan ends in: a thin obstacle
+  // seen at a grazing angle (a door leaf edge-on) is not wiped by the rays passing it.
   void update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T_odom_vehicle);
   // Sets one cell directly (tests, synthetic maps); call refresh() afterwards.
   void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
@@ -108,7 +106,6 @@ class RollingCostmap {
   std::vector<std::int8_t> log_odds_;
   std::vector<std::uint8_t> seen_;
   std::vector<std::uint32_t> hit_stamp_;  // the scan that last hit each cell (misses skip this scan's hits)
-  std::vector<std::uint32_t> miss_stamp_; // the scan that last cleared each cell: one miss per cell per scan
   std::uint32_t scan_{0};
   struct RayEnd {
     int x0, y0, x, y;

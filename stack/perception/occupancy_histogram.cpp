@@ -124,7 +124,7 @@ void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c
   g.right_column = std::min(right_col, g.right_column);
 }
 
-void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, const DoorLineParams& p) {
+bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, const DoorLineParams& p) {
   struct Sample {
     int column;
     int side;  // 0 left of the opening, 1 right
@@ -144,7 +144,7 @@ void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       pts.push_back({static_cast<int>(k), side, xy});
     }
   }
-  if (static_cast<int>(pts.size()) < p.min_inliers) return;
+  if (static_cast<int>(pts.size()) < p.min_inliers) return false;
   const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.tolerance_m + p.tolerance_k * xy.x(); };
   // A line's support: on each side, the inliers of its longest run along the boundaries (two
   // outliers in a row end a run), if that run is at least min_run_m long. A wall is such a
@@ -204,7 +204,7 @@ void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       best_normal = normal;
     }
   }
-  if (best < p.min_inliers) return;
+  if (best < p.min_inliers) return false;
   // Least squares on the supporting points, three times over: their centroid and principal direction.
   Eigen::Vector2d mean = best_a, normal = best_normal;
   std::vector<char> member(pts.size());
@@ -218,7 +218,7 @@ void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       sum += pts[i].xy;
       ++k;
     }
-    if (k < p.min_inliers) return;
+    if (k < p.min_inliers) return false;
     const Eigen::Vector2d centroid = sum / k;
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -230,10 +230,11 @@ void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     normal = Eigen::Vector2d(-along.y(), along.x());
     if (normal.x() < 0.0) normal = -normal;
   }
-  if (normal.x() < 0.5) return;  // more than 60 deg from facing the chair: a side wall, not the door's
+  if (normal.x() < 0.5) return false;  // more than 60 deg from facing the chair: a side wall, not the door's
   // Each side's jamb: its first inlier from the opening outward, or its edge column's boundary on the line.
   Eigen::Vector2d jamb[2];
   int column[2] = {g.left_column, g.right_column};
+  bool on_line = true;
   for (int side = 0; side < 2; ++side) {
     bool found = false;
     for (const Sample& s : pts) {  // in walking order per side
@@ -249,12 +250,14 @@ void refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
       const ColumnBoundary& e = c[static_cast<std::size_t>(column[side])];
       const Eigen::Vector2d xy(e.x_m, e.y_m);
       jamb[side] = xy - (xy - mean).dot(normal) * normal;
+      on_line = false;
     }
   }
   g.left_m = jamb[0];
   g.right_m = jamb[1];
   g.left_column = column[0];
   g.right_column = column[1];
+  return on_line;
 }
 
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, int step, const Eigen::Vector2d& from,
@@ -290,9 +293,9 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     const double x = xs[xs.size() / 5];
     return Eigen::Vector2d(x, c[edge].y_m);
   };
-  const auto add = [&](std::size_t left, std::size_t right) {
+  const auto add = [&](std::size_t left, std::size_t right, bool need_wall_line) {
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
-    refine_to_door_line(gap, c, p.door_line);
+    if (!refine_to_door_line(gap, c, p.door_line) && need_wall_line) return;
     gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m);
     gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m);
     narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
@@ -318,7 +321,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       inside = b.x_m;
     }
     if (right >= n) break;  // the opening runs off the image: its other side is not seen
-    add(left, right);
+    add(left, right, false);
     stepped_left.push_back(left);
     stepped_right.push_back(right);
     left = right - 1;
@@ -328,7 +331,8 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
   // stepped jamb, walking across the opening, it ends at the first boundary a
   // jump nearer than the deepest seen through it (on the leaf); refine_to_door_line
   // then walks along the wall line to the jamb. Both directions; starts the first
-  // pass used are skipped, and a gap that settles on known jambs is dropped.
+  // pass used are skipped, and so is a gap whose jambs do not both end on a wall
+  // line, or that settles on known jambs.
   const auto stepped = [](const std::vector<std::size_t>& v, std::size_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
   for (const int dir : {-1, +1}) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -351,7 +355,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       }
       if (end < 0) continue;  // its other side is not seen
       const auto e = static_cast<std::size_t>(end);
-      add(std::min(s0, e), std::max(s0, e));
+      add(std::min(s0, e), std::max(s0, e), true);
     }
   }
   return gaps;

@@ -99,8 +99,9 @@ void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>&
 // swung either way at its hinge), projected onto it; a side with none keeps its
 // edge column, its boundary projected onto the line. A gap with too
 // few boundaries on one line, or a line more than 60 deg from facing the chair,
-// is left as it is. Shared by both detectors.
-void refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const DoorLineParams& params);
+// is left as it is. True if both jambs end on the line (each side had a boundary
+// on it). Shared by both detectors.
+bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const DoorLineParams& params);
 
 // The direction the boundaries run beside a jamb: from `from` to the farthest
 // valid boundary within run_m of it, walking from column `edge` by `step` (+-1);

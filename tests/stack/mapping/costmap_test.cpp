@@ -83,24 +83,6 @@ TEST(Costmap, WhatTheChairDroveOntoIsForgottenWhatIsBesideItIsNot) {
   EXPECT_EQ(keep.state_at({0.62, 0.0}), CellState::kOccupied);
 }
 
-TEST(Costmap, AThinObstacleMissedInOneFrameSurvivesTheRaysGrazingIt) {
-  // A leaf's edge 2 m ahead, seen in three frames; then one frame misses it (sensor noise) and
-  // seven rays pass through its cell to a wall at 3 m. That frame is one observation: the cell
-  // loses one miss, not seven, and stays occupied.
-  RollingCostmap map({}, chair_footprint());
-  ObstacleScan edge;
-  edge.rays.push_back({Eigen::Vector2d::Zero(), Eigen::Vector2d(2.02, 0.02), true});
-  for (int i = 0; i < 3; ++i) map.update(edge, Pose{});
-  ASSERT_EQ(map.state_at({2.02, 0.02}), CellState::kOccupied);
-  ObstacleScan past;
-  for (int k = 0; k <= 6; ++k) past.rays.push_back({Eigen::Vector2d::Zero(), Eigen::Vector2d(3.02, 0.01 * k), true});
-  map.update(past, Pose{});
-  EXPECT_EQ(map.state_at({2.02, 0.02}), CellState::kOccupied);
-  // Seen past for good, it clears within a few frames.
-  for (int i = 0; i < 4; ++i) map.update(past, Pose{});
-  EXPECT_NE(map.state_at({2.02, 0.02}), CellState::kOccupied);
-}
-
 TEST(Costmap, FootprintIsLethalExactlyWhereThePolygonTouchesAnObstacle) {
   RollingCostmap map({}, chair_footprint());
   map.set_occupied({1.0, 0.0}, true);  // cell [1.00, 1.05) x [0, 0.05)
