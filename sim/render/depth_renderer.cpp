@@ -409,18 +409,14 @@ struct DepthRenderer::Impl {
 
   void set_time(double t_s) {
     if (live_pedestrians) return;
-    std::vector<Eigen::Vector2d> xy;
-    for (const auto& p : pedestrians) xy.push_back(worlds::pedestrian_position(p, t_s));
-    place_pedestrians(xy);
+    pedestrian_models.clear();
+    for (const auto& p : pedestrians) pedestrian_models.push_back(pedestrian_model(p, worlds::pedestrian_position(p, t_s)));
   }
 
-  void place_pedestrians(const std::vector<Eigen::Vector2d>& xy) {
-    pedestrian_models.clear();
-    for (std::size_t i = 0; i < pedestrians.size(); ++i) {
-      Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-      M.translate(Eigen::Vector3d(xy[i].x(), xy[i].y(), 0.5 * pedestrians[i].height_m));
-      pedestrian_models.push_back(M);
-    }
+  static Eigen::Isometry3d pedestrian_model(const worlds::Pedestrian& p, const Eigen::Vector2d& xy) {
+    Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+    M.translate(Eigen::Vector3d(xy.x(), xy.y(), 0.5 * p.height_m));
+    return M;
   }
 
   void ensure_target(Target& t, int w, int h, bool float_color) {
@@ -531,7 +527,10 @@ void DepthRenderer::set_pedestrian_positions(const std::vector<Eigen::Vector2d>&
                                 std::to_string(impl_->pedestrians.size()) + " pedestrians");
   }
   impl_->live_pedestrians = true;
-  impl_->place_pedestrians(xy_m);
+  impl_->pedestrian_models.clear();
+  for (std::size_t i = 0; i < xy_m.size(); ++i) {
+    impl_->pedestrian_models.push_back(Impl::pedestrian_model(impl_->pedestrians[i], xy_m[i]));
+  }
 }
 
 void DepthRenderer::set_chair_pose(const Transform3<frame::World, frame::Vehicle>& T) { impl_->T_world_vehicle = T.iso; }

@@ -47,7 +47,6 @@ CopilotConfig load_copilot_config(const std::string& path) {
 Copilot::Copilot(const ChairModel& chair, const CopilotConfig& config, std::vector<std::optional<DepthLut>> luts)
     : chair_(chair),
       config_(config),
-      luts_(std::move(luts)),
       fuse_(chair.sensors, config.fused),
       tracker_(config.tracker),
       costmap_(config.costmap, chair.footprint),
@@ -57,9 +56,11 @@ Copilot::Copilot(const ChairModel& chair, const CopilotConfig& config, std::vect
       shared_(config.shared),
       latest_(chair.sensors.size()),
       have_(chair.sensors.size(), false) {
-  luts_.resize(chair.sensors.size());
-  // The LUTs are applied inside warp & fuse, to the pixels it reads (throws on a LUT of the wrong size).
-  for (std::size_t k = 0; k < luts_.size(); ++k) fuse_.set_lut(k, luts_[k] ? &*luts_[k] : nullptr);
+  // Warp & fuse keeps what it needs of each LUT and applies it to the pixels it reads (throws on a
+  // LUT of the wrong size); a LUT past the last sensor is ignored.
+  for (std::size_t k = 0; k < luts.size() && k < chair.sensors.size(); ++k) {
+    if (luts[k]) fuse_.set_lut(k, &*luts[k]);
+  }
   fused_ = fuse_.geometry();
   costmap_.refresh();
 }

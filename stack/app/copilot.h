@@ -101,7 +101,6 @@ class Copilot {
 
   const ChairModel& chair_;
   CopilotConfig config_;
-  std::vector<std::optional<DepthLut>> luts_;
   WarpFuse fuse_;
   FusedDepth fused_;
   std::vector<ColumnBoundary> columns_;
