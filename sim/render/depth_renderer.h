@@ -1,12 +1,14 @@
 #pragma once
-// Headless depth rendering through EGL (no display server): the Mesa
-// surfaceless or device platform on CPU machines, a GPU's EGL device where one
-// exists. Renders what a structured-light sensor's camera sees (optical-axis
-// depth, the material and incidence angle of the surface) and, in a second
-// pass from the projector's pose, whether the projector illuminates each point.
+// Headless depth rendering: renders what a structured-light sensor's camera
+// sees (optical-axis depth, the material and incidence angle of the surface)
+// and, in a second pass from the projector's pose, whether the projector
+// illuminates each point. Two backends give the same view: OpenGL through EGL
+// (no display server; a GPU's EGL device, else Mesa's llvmpipe) and a CPU
+// rasteriser (one thread, exact inverse depth per triangle plane), which is
+// several times faster than llvmpipe on a CPU-only machine.
 //
-// World meshes are uploaded once as indexed buffers; pedestrians and the chair's
-// own body move by transform. Not thread-safe: one renderer per thread.
+// The world's mesh is built once; pedestrians and the chair's own body move by
+// transform. Not thread-safe: one renderer per thread.
 
 #include <Eigen/Geometry>
 
@@ -35,8 +37,12 @@ struct RenderedView {
 };
 
 enum class EglPlatform { kAuto, kDevice, kSurfaceless };
+enum class RenderBackendKind { kAuto, kSoftware, kEgl };
 
 struct RendererOptions {
+  // kAuto: the environment variable COPILOT_RENDERER (auto, software, egl) if set, else
+  // EGL where it lists a hardware (GPU) device, else the CPU rasteriser.
+  RenderBackendKind backend{RenderBackendKind::kAuto};
   // kAuto: a hardware EGL device if there is one, else Mesa surfaceless, else
   // the software device. The environment variable COPILOT_EGL_PLATFORM
   // (auto, device, surfaceless) overrides this field.
@@ -48,15 +54,16 @@ struct RendererOptions {
 
 class DepthRenderer {
  public:
-  // Creates the EGL context and uploads the world. chair: if given, its body
-  // (all collision shapes but the depth sensors' own) is drawn at the chair pose.
-  // Throws std::runtime_error saying which EGL or GL step failed.
+  // Builds the world's mesh and the backend (for EGL: the context, and uploads the mesh).
+  // chair: if given, its body (all collision shapes but the depth sensors' own) is drawn at the chair pose.
+  // Throws std::runtime_error saying which EGL or GL step failed, or naming a bad COPILOT_RENDERER.
   DepthRenderer(const worlds::Scenario& scenario, const worlds::WorldGeometry& geometry, const ChairModel* chair,
                 const RendererOptions& options = {});
   ~DepthRenderer();
   DepthRenderer(const DepthRenderer&) = delete;
   DepthRenderer& operator=(const DepthRenderer&) = delete;
 
+  // "software rasteriser (CPU, one thread)" or
   // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6"
   const std::string& description() const;
 

@@ -65,7 +65,14 @@ add_test(NAME cli.sim_drive_bad_script COMMAND ${SIM} drive ${EXAMPLES}/doorway_
 set_tests_properties(cli.sim_drive_bad_script PROPERTIES PASS_REGULAR_EXPRESSION "bad_script\\.csv:3: left 'fast' is not a number")
 
 add_test(NAME cli.sim_render COMMAND ${SIM} render ${EXAMPLES}/hinged_door.yaml --sensor right --time 1.5 --out ${OUT}/render)
-set_tests_properties(cli.sim_render PROPERTIES PASS_REGULAR_EXPRESSION "renderer: EGL .*640x480, [0-9.]+ % returns")
+set_tests_properties(cli.sim_render PROPERTIES ENVIRONMENT COPILOT_RENDERER=software
+  PASS_REGULAR_EXPRESSION "renderer: software rasteriser .*640x480, [0-9.]+ % returns")
+add_test(NAME cli.sim_render_egl COMMAND ${SIM} render ${EXAMPLES}/hinged_door.yaml --sensor right --time 1.5 --out ${OUT}/render_egl)
+set_tests_properties(cli.sim_render_egl PROPERTIES ENVIRONMENT COPILOT_RENDERER=egl
+  PASS_REGULAR_EXPRESSION "renderer: EGL .*640x480, [0-9.]+ % returns")
+add_test(NAME cli.sim_render_bad_renderer COMMAND ${SIM} render ${EXAMPLES}/hinged_door.yaml --out ${OUT}/render)
+set_tests_properties(cli.sim_render_bad_renderer PROPERTIES ENVIRONMENT COPILOT_RENDERER=vulkan
+  PASS_REGULAR_EXPRESSION "COPILOT_RENDERER='vulkan': expected auto, software or egl")
 add_test(NAME cli.sim_render_bad_sensor COMMAND ${SIM} render ${EXAMPLES}/hinged_door.yaml --sensor rear --out ${OUT}/render)
 set_tests_properties(cli.sim_render_bad_sensor PROPERTIES
   PASS_REGULAR_EXPRESSION "--sensor 'rear': no such sensor on the chair \\(sensors: left_depth_optical, right_depth_optical\\)")

@@ -113,6 +113,67 @@ TEST(DepthRenderer, PedestriansStandWhereTheSimulationPutsThem) {
   EXPECT_THROW(renderer.set_pedestrian_positions({}), std::invalid_argument);
 }
 
+// The CPU rasteriser against OpenGL (llvmpipe here) on a cluttered scene with a
+// pedestrian and the chair's own body in view, projector shadows included. They
+// may differ only on pixels a triangle edge passes through.
+TEST(DepthRenderer, SoftwareAndEglBackendsRenderTheSameView) {
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kHard, 21, 3);
+  s.pedestrians.push_back(worlds::Pedestrian{});  // placed below, 1.2 m ahead: its projector shadow falls on what is behind
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  RendererOptions soft_options, egl_options;
+  soft_options.backend = RenderBackendKind::kSoftware;
+  egl_options.backend = RenderBackendKind::kEgl;
+  DepthRenderer soft(s, g, &chair(), soft_options);
+  DepthRenderer egl(s, g, &chair(), egl_options);
+  std::printf("%s against %s\n", soft.description().c_str(), egl.description().c_str());
+  const Transform3<frame::World, frame::Vehicle> T_world_vehicle(
+      rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0), Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0));
+  const Transform3<frame::World, frame::Sensor> T = T_world_vehicle * left().T_vehicle_sensor;
+  std::vector<Eigen::Vector2d> xy(s.pedestrians.size(), Eigen::Vector2d(100.0, 100.0));
+  xy.back() = (T * Eigen::Vector3d(0.2, 0.0, 1.2)).head<2>();
+  soft.set_pedestrian_positions(xy);
+  egl.set_pedestrian_positions(xy);
+  for (auto* r : {&soft, &egl}) r->set_chair_pose(T_world_vehicle);
+  for (const double scale : {1.0, 0.5}) {  // VGA, and QVGA as --fast-depth renders
+    DepthIntrinsics in = left().intrinsics;
+    in.width_px = static_cast<int>(in.width_px * scale);
+    in.height_px = static_cast<int>(in.height_px * scale);
+    in.fx_px *= scale;
+    in.fy_px *= scale;
+    in.cx_px = (in.cx_px + 0.5) * scale - 0.5;
+    in.cy_px = (in.cy_px + 0.5) * scale - 0.5;
+    RenderedView a, b;
+    soft.render(T, in, Eigen::Vector3d(0.075, 0, 0), true, a);
+    egl.render(T, in, Eigen::Vector3d(0.075, 0, 0), true, b);
+    ASSERT_EQ(a.z_m.size(), b.z_m.size());
+    const std::size_t n = a.z_m.size();
+    std::size_t hit_agree = 0, both = 0, z_agree = 0, material_agree = 0, cos_agree = 0, lit_agree = 0, unlit = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool ha = a.z_m[i] > 0.0f, hb = b.z_m[i] > 0.0f;
+      hit_agree += ha == hb;
+      if (!(ha && hb)) continue;
+      ++both;
+      z_agree += std::abs(a.z_m[i] - b.z_m[i]) <= 1e-3f * std::max(1.0f, b.z_m[i]);
+      EXPECT_NEAR(a.inv_z[i] * a.z_m[i], 1.0f, 1e-5f);
+      material_agree += a.material[i] == b.material[i];
+      cos_agree += std::abs(int(a.cos_incidence[i]) - int(b.cos_incidence[i])) <= 2;
+      lit_agree += a.lit[i] == b.lit[i];
+      unlit += b.lit[i] == 0;
+    }
+    const auto share = [](std::size_t k, std::size_t of) { return static_cast<double>(k) / static_cast<double>(of); };
+    std::printf("scale %.1f: %zu pixels, %.4f hit agree, of %zu hit by both: z %.4f, material %.4f, cos %.4f, lit %.4f "
+                "(%zu unlit)\n", scale, n, share(hit_agree, n), both, share(z_agree, both), share(material_agree, both),
+                share(cos_agree, both), share(lit_agree, both), unlit);
+    EXPECT_GT(share(both, n), 0.5) << "the scene should fill most of the view";
+    EXPECT_GT(unlit, n / 500) << "the scene should cast projector shadows";
+    EXPECT_GE(share(hit_agree, n), 0.995);
+    EXPECT_GE(share(z_agree, both), 0.995);
+    EXPECT_GE(share(material_agree, both), 0.995);
+    EXPECT_GE(share(cos_agree, both), 0.99);
+    EXPECT_GE(share(lit_agree, both), 0.99);
+  }
+}
+
 TEST(StructuredLight, WallNoiseMatchesTheModelAndSitsOnQuantisationLevels) {
   StructuredLightParams p = only("carmine-1.09");
   p.distortion = DistortionModel::kNone;
