@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
     c->add_option("--preset", o.preset, "sensor model preset")->capture_default_str();
     c->add_option("--config", o.stack_config, "stack parameters YAML (default: built-in, as config/copilot.yaml)")->check(CLI::ExistingFile);
     c->add_option("--min-success", min_success, "exit 4 if the success rate (0..1) falls below this")->check(CLI::Range(0.0, 1.0));
+    c->add_option("--calibration", o.calibration, "the stack's depth LUTs: sim (each worker calibrates the simulated units on the rig first, as a real chair's are) or none (raw depth)")
+        ->capture_default_str()->check(CLI::IsMember({"sim", "none"}));
     c->add_flag("--fast-depth", o.fast_depth, "render and model depth at half resolution, replicated to VGA (the stack fuses every 2nd pixel)");
     c->add_flag("--no-record", no_record, "do not re-run failed episodes to keep their records");
     c->add_flag("--quiet", quiet, "no progress bar");

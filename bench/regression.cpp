@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "bench/report.h"
+#include "sim/calibration_rig.h"
 #include "stack/core/yaml_params.h"
 #include "worlds/generator.h"
 
@@ -251,6 +252,8 @@ std::string clock_text(double s) {
       r.finish();
     }
     if (!o.stack_config.empty()) params.stack = load_copilot_config(o.stack_config);
+    // The units calibrated once, on the rig, as a real chair's are before it is used (about a second).
+    if (o.calibration == "sim") params.luts = sim::calibrate_simulated_chair(chair, params.sensor);
     std::ofstream out(part, std::ios::app);
     for (const int i : indices) {
       worlds::Scenario s = worlds::generate_scenario(*profile, o.seed, i);
@@ -290,6 +293,9 @@ Summary run_regression(const RunOptions& o, const ChairModel& chair) {
     throw std::invalid_argument("--shard i/K: need 0 <= i < K");
   }
   sim::structured_light_preset(o.preset);  // throws naming an unknown preset
+  if (o.calibration != "sim" && o.calibration != "none") {
+    throw std::invalid_argument("--calibration '" + o.calibration + "': expected sim or none");
+  }
   {
     worlds::Scenario probe;
     apply_faults(o.faults, probe);  // throws naming a bad fault key before any worker starts
@@ -396,6 +402,7 @@ Summary run_regression(const RunOptions& o, const ChairModel& chair) {
   sj["seed"] = o.seed;
   sj["preset"] = o.preset;
   sj["fast_depth"] = o.fast_depth;
+  sj["calibration"] = o.calibration;
   sj["shard"] = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   nlohmann::json f;
   for (const auto& [k, v] : o.faults) f[k] = v;

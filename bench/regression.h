@@ -33,6 +33,7 @@ struct RunOptions {
   KeyValues sensor;            // structured-light model overrides (StructuredLightParams keys)
   std::string preset{"carmine-1.09"};
   bool fast_depth{false};      // sensor model at half resolution, replicated (resolution_scale 0.5)
+  std::string calibration{"sim"};  // the stack's depth LUTs: "sim" (each worker calibrates the simulated units), "none"
   std::string stack_config;    // YAML for the stack (empty: defaults)
   bool record_failures{true};
   bool progress{true};

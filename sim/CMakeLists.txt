@@ -9,7 +9,7 @@ copilot_library(copilot_sim
   SOURCES motor_model.cpp physics_world.cpp motor_controller.cpp demand_script.cpp drive_episode.cpp
           top_down_view.cpp render/depth_renderer.cpp render/depth_renderer_egl.cpp render/scene_mesh.cpp
           render/software_rasterizer.cpp sensor/structured_light_model.cpp
-          sensor/depth_camera.cpp ray_caster.cpp eval_detection.cpp simulated_user.cpp closed_loop.cpp
+          sensor/depth_camera.cpp ray_caster.cpp calibration_rig.cpp eval_detection.cpp simulated_user.cpp closed_loop.cpp
   DEPS copilot_app copilot_worlds copilot_perception copilot_io copilot_core
   PRIVATE_DEPS PkgConfig::BULLET opencv_core opencv_imgproc opencv_imgcodecs OpenGL::OpenGL OpenGL::EGL)
 

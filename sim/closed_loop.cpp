@@ -143,7 +143,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   std::optional<Copilot> local;
   std::optional<bus::BridgeSocket> remote;
   if (params.bridge_socket.empty()) {
-    local.emplace(chair, params.stack);
+    local.emplace(chair, params.stack, params.luts);
   } else {
     remote.emplace(bus::BridgeSocket::serve(params.bridge_socket, params.bridge_timeout_s));
   }

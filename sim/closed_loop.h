@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ struct EpisodeParams {
   PhysicsParams physics;
   MotorControllerParams controller;
   SimulatedUserParams user;
+  // The stack's depth LUTs, one per chair sensor (calibrate_simulated_chair), or empty: the stack
+  // runs on the units' raw depth, their distortion uncorrected.
+  std::vector<std::optional<DepthLut>> luts;
   double match_m{0.3};          // a traversed door this close to the true opening's centre is the right one
   std::string record_dir;       // non-empty: keep a replayable record there (see write_record)
   std::string bridge_socket;    // non-empty: the stack runs in a `copilot` process connected at this UNIX socket

@@ -12,12 +12,14 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "sim/drive_episode.h"
+#include "sim/calibration_rig.h"
 #include "sim/closed_loop.h"
+#include "sim/drive_episode.h"
 #include "sim/eval_detection.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "stack/io/depth_png.h"
+#include "stack/perception/depth_lut.h"
 #include "sim/top_down_view.h"
 #include "stack/core/chair_model.h"
 #include "stack/core/yaml_params.h"
@@ -216,23 +218,11 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
   index << "sensor: " << mount.link << "\nserial: \"" << mount.intrinsics.serial << "\"\nwidth_px: "
         << mount.intrinsics.width_px << "\nheight_px: " << mount.intrinsics.height_px << "\npreset: " << params.preset
         << "\ncaptures:\n";
-  // The sensor at the origin, 1.5 m up, optical axis along world +x turned by the tilt about the vertical.
-  const Transform3<frame::World, frame::Sensor> T_world_sensor(
-      rotation_from_rpy(0.0, 0.0, tilt_deg * std::numbers::pi / 180.0) * rotation_body_optical(), Eigen::Vector3d(0, 0, 1.5));
   for (std::size_t k = 0; k < depths.size(); ++k) {
     const double d = depths[k];
-    worlds::Scenario s;
-    s.seed = seed;
-    worlds::WorldGeometry g;
-    g.parts.push_back({"floor", worlds::Part::Shape::kBox, {30, 30, 0.1}, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)),
-                       worlds::Material::kMatte, true});
-    g.parts.push_back({"wall", worlds::Part::Shape::kBox, {0.1, 12.0, 6.0}, Eigen::Isometry3d(Eigen::Translation3d(d + 0.05, 0, 3.0)),
-                       worlds::Material::kMatte, false});
-    sim::DepthRenderer renderer(s, g, nullptr);
-    sim::SimulatedDepthSensor sensor(renderer, mount, params, seed);
+    const std::vector<DepthImage> wall = sim::capture_wall(mount, params, seed, d, tilt_deg, frames, k * 1000);
     for (int f = 0; f < frames; ++f) {
-      DepthImage img;
-      sensor.capture_at(T_world_sensor, 0.0, k * 1000 + static_cast<std::uint64_t>(f), img);
+      const DepthImage& img = wall[static_cast<std::size_t>(f)];
       char name[96];
       std::snprintf(name, sizeof name, "wall_%.2fm_tilt%+.1f_%02d.png", d, tilt_deg, f);
       write_depth_png(img, out_dir + "/" + name);
@@ -289,11 +279,25 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& urdf, const std::string& config, const std::string& record,
-            const sim::StructuredLightParams& sensor, const std::string& bridge, const std::string& trajectory_out) {
+            const sim::StructuredLightParams& sensor, const std::string& bridge, const std::string& trajectory_out,
+            const std::string& calibration, const std::vector<std::string>& lut_paths) {
   const worlds::Scenario s = worlds::load_scenario(scenario_path);
   const ChairModel chair = load_chair_model(urdf);
   sim::EpisodeParams p;
   p.sensor = sensor;
+  if (!bridge.empty() && !lut_paths.empty()) {
+    throw std::runtime_error("--lut with --bridge: the stack is the copilot process; give it the LUTs (copilot --lut)");
+  }
+  if (!lut_paths.empty()) {
+    if (lut_paths.size() != chair.sensors.size()) {
+      throw std::runtime_error("--lut: give one per sensor (" + std::to_string(chair.sensors.size()) + ") or none");
+    }
+    for (const auto& path : lut_paths) p.luts.emplace_back(load_depth_lut(path));
+  } else if (calibration == "sim" && bridge.empty()) {
+    std::printf("calibrating the simulated units on the rig (flat walls at 0.5 ... 3.0 m) ...\n");
+    std::fflush(stdout);
+    p.luts = sim::calibrate_simulated_chair(chair, sensor);
+  }
   if (!config.empty()) p.stack = load_copilot_config(config);
   p.record_dir = record;
   p.bridge_socket = bridge;
@@ -412,6 +416,12 @@ int main(int argc, char** argv) {
   std::string bridge, trajectory_out;
   run->add_option("--bridge", bridge, "run the stack out of process: wait for `copilot --depth bridge://SOCKET --depth bridge://SOCKET --can bridge://SOCKET`");
   run->add_option("--trajectory", trajectory_out, "write the ground-truth trajectory CSV here");
+  std::string calibration = "sim";
+  std::vector<std::string> run_luts;
+  run->add_option("--calibration", calibration, "the stack's depth LUTs: sim (calibrate each simulated unit on the rig first, as a real chair's are) or none (raw depth, the distortion uncorrected)")
+      ->capture_default_str()->check(CLI::IsMember({"sim", "none"}));
+  run->add_option("--lut", run_luts, "per-sensor depth LUT files (copilot-calibrate intrinsic), in sensor order, in place of --calibration")
+      ->check(CLI::ExistingFile);
   run->add_flag("--fast-depth", fast_depth, "render and model depth at half resolution, replicated to VGA (the stack fuses every 2nd pixel)");
   run->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
   run->footer("Exit status: 0 success, 3 any other outcome, 1 an error.");
@@ -421,7 +431,7 @@ int main(int argc, char** argv) {
     if (*run) {
       sim::StructuredLightParams sp = sensor_params(preset, "", "");
       if (fast_depth) sp.resolution_scale = 0.5;
-      return cmd_run(scenario, urdf, stack_config, record, sp, bridge, trajectory_out);
+      return cmd_run(scenario, urdf, stack_config, record, sp, bridge, trajectory_out, calibration, run_luts);
     }
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);

@@ -39,22 +39,27 @@ CaptureSet load_capture_set(const std::string& dir) {
   return s;
 }
 
-std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& in, const WallPlaneParams& plane) {
+std::vector<WallCapture> wall_captures(std::vector<DepthImage> frames, const std::vector<CaptureEntry>& entries,
+                                       const DepthIntrinsics& in, const WallPlaneParams& plane, const std::string& where) {
+  if (frames.size() != entries.size()) {
+    throw std::invalid_argument(where + ": " + std::to_string(frames.size()) + " frames for " +
+                                std::to_string(entries.size()) + " capture entries");
+  }
   std::vector<WallCapture> out;
-  for (const auto& c : set.captures) {
+  for (std::size_t k = 0; k < frames.size(); ++k) {
     WallCapture w;
-    const std::string path = set.dir + "/" + c.file;
-    w.depth = read_depth_png(path);
+    w.depth = std::move(frames[k]);
+    const std::string name = where + "/" + entries[k].file;
     if (w.depth.width != in.width_px || w.depth.height != in.height_px) {
-      throw std::runtime_error(path + ": " + std::to_string(w.depth.width) + "x" + std::to_string(w.depth.height) +
+      throw std::runtime_error(name + ": " + std::to_string(w.depth.width) + "x" + std::to_string(w.depth.height) +
                                ", the sensor is " + std::to_string(in.width_px) + "x" + std::to_string(in.height_px));
     }
     try {
       w.normal = fit_wall_plane(w.depth, in, plane).normal;  // the orientation by RANSAC ...
     } catch (const PlaneNotFound& e) {
-      throw std::runtime_error(path + ": " + e.what());
+      throw std::runtime_error(name + ": " + e.what());
     }
-    w.offset_m = c.distance_m;  // ... the offset from the tape measure
+    w.offset_m = entries[k].distance_m;  // ... the offset from the tape measure
     out.push_back(std::move(w));
   }
   // The frames of one wall position (same distance and tilt) share its plane: their mean
@@ -64,11 +69,17 @@ std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIn
     return std::pair{std::lround(1000.0 * c.distance_m), std::lround(100.0 * c.tilt_deg)};
   };
   for (std::size_t k = 0; k < out.size(); ++k) {
-    auto [it, fresh] = mean_normal.try_emplace(key(set.captures[k]), Eigen::Vector3d::Zero());
+    auto [it, fresh] = mean_normal.try_emplace(key(entries[k]), Eigen::Vector3d::Zero());
     it->second += out[k].normal;
   }
-  for (std::size_t k = 0; k < out.size(); ++k) out[k].normal = mean_normal.at(key(set.captures[k])).normalized();
+  for (std::size_t k = 0; k < out.size(); ++k) out[k].normal = mean_normal.at(key(entries[k])).normalized();
   return out;
+}
+
+std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& in, const WallPlaneParams& plane) {
+  std::vector<DepthImage> frames;
+  for (const auto& c : set.captures) frames.push_back(read_depth_png(set.dir + "/" + c.file));
+  return wall_captures(std::move(frames), set.captures, in, plane, set.dir);
 }
 
 std::vector<DepthErrorRow> depth_errors(const std::vector<WallCapture>& captures, const DepthIntrinsics& in,

@@ -42,6 +42,10 @@ CaptureSet load_capture_set(const std::string& dir);
 // measure. Throws naming the bad capture (size, "plane not found").
 std::vector<WallCapture> read_wall_captures(const CaptureSet& set, const DepthIntrinsics& intrinsics,
                                             const WallPlaneParams& plane = {});
+// The same for frames in memory (entries[k] describes frames[k]; `where` names them in errors).
+std::vector<WallCapture> wall_captures(std::vector<DepthImage> frames, const std::vector<CaptureEntry>& entries,
+                                       const DepthIntrinsics& intrinsics, const WallPlaneParams& plane = {},
+                                       const std::string& where = "captures");
 
 // `copilot-calibrate align`: one frame's wall plane and how far the optical
 // axis is from square to it. The turn is in the sensor's native image axes

@@ -55,6 +55,7 @@ TEST(CopilotBench, RunsResumesGatesAndReports) {
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(summary.value("episodes", 0), 3);
   EXPECT_EQ(summary.value("collisions", -1), 0);
+  EXPECT_EQ(summary.value("calibration", ""), "sim");  // the default: the stack runs on calibrated units
   EXPECT_TRUE(fs::exists(out / "report.html"));
   for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().filename().string().rfind("results.part-", 0), std::string::npos);
 
@@ -94,6 +95,7 @@ TEST(CopilotBench, BadFlagsAreNamed) {
       {"run --out /tmp/x --faults depth_drop", "expected KEY=VALUE"},
       {"run --out /tmp/x --profile nope", "--profile 'nope'"},
       {"sweep --out /tmp/x --param noise_scale", "expected KEY=V1,V2"},
+      {"run --out /tmp/x --calibration factory", "--calibration: factory not in {sim,none}"},
   };
   for (const auto& c : cases) {
     const Shell r = sh(kBench + " " + c.args);

@@ -138,3 +138,13 @@ set_tests_properties(cli.calibrate_align_bad_scheme PROPERTIES PASS_REGULAR_EXPR
 add_test(NAME cli.calibrate_align_bad_sensor COMMAND ${CAL} align --depth png://${OUT}/align_square --sensor rear_depth_optical)
 set_tests_properties(cli.calibrate_align_bad_sensor PROPERTIES DEPENDS cli.calibrate_align_capture_square
   PASS_REGULAR_EXPRESSION "copilot-calibrate: .*no sensor 'rear_depth_optical'")
+
+# copilot-sim run: the stack's depth LUTs.
+add_test(NAME cli.sim_run_lut_count COMMAND ${SIM} run ${EXAMPLES}/hinged_door.yaml --fast-depth --lut ${EXAMPLES}/hinged_door.yaml)
+set_tests_properties(cli.sim_run_lut_count PROPERTIES PASS_REGULAR_EXPRESSION "--lut: give one per sensor \\(2\\) or none")
+add_test(NAME cli.sim_run_lut_with_bridge COMMAND ${SIM} run ${EXAMPLES}/hinged_door.yaml --bridge ${OUT}/unused.sock
+  --lut ${EXAMPLES}/hinged_door.yaml --lut ${EXAMPLES}/hinged_door.yaml)
+set_tests_properties(cli.sim_run_lut_with_bridge PROPERTIES PASS_REGULAR_EXPRESSION "--lut with --bridge: the stack is the copilot process")
+add_test(NAME cli.sim_run_bad_lut COMMAND ${SIM} run ${EXAMPLES}/hinged_door.yaml --fast-depth
+  --lut ${EXAMPLES}/hinged_door.yaml --lut ${EXAMPLES}/hinged_door.yaml)
+set_tests_properties(cli.sim_run_bad_lut PROPERTIES PASS_REGULAR_EXPRESSION "hinged_door.yaml: not a depth LUT file")

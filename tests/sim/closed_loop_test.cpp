@@ -11,6 +11,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/calibration_rig.h"
 #include "worlds/generator.h"
 #include "tests/support/sim_fixtures.h"
 
@@ -151,9 +152,19 @@ TEST(ClosedLoop, SameScenarioSameEpisode) {
   }
 }
 
+// Both sides run on the same calibrated units: the LUTs the simulated rig makes,
+// saved as `copilot-calibrate intrinsic` saves them and given to `copilot --lut`.
 TEST(ClosedLoop, TwoProcessModeGivesTheSameEpisodeAsInProcess) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 7, 0);
-  const EpisodeResult local = run_episode(s, chair(), fast());
+  EpisodeParams in_process = fast();
+  std::vector<std::string> lut_files;
+  for (const auto& lut : calibrate_simulated_chair(chair(), in_process.sensor)) {
+    lut_files.push_back(::testing::TempDir() + "/parity_lut_" + std::to_string(lut_files.size()) + ".yml.gz");
+    save_depth_lut(*lut, lut_files.back());
+    in_process.luts.emplace_back(load_depth_lut(lut_files.back()));
+  }
+  ASSERT_EQ(lut_files.size(), 2u);
+  const EpisodeResult local = run_episode(s, chair(), in_process);
 
   const std::string socket = ::testing::TempDir() + "/copilot_parity.sock";
   const pid_t pid = fork();
@@ -161,10 +172,11 @@ TEST(ClosedLoop, TwoProcessModeGivesTheSameEpisodeAsInProcess) {
   if (pid == 0) {
     const std::string uri = "bridge://" + socket;
     const std::string bin = COPILOT_BINARY_DIR "/stack/app/copilot";
-    execl(bin.c_str(), bin.c_str(), "--depth", uri.c_str(), "--depth", uri.c_str(), "--can", uri.c_str(), static_cast<char*>(nullptr));
+    execl(bin.c_str(), bin.c_str(), "--depth", uri.c_str(), "--depth", uri.c_str(), "--can", uri.c_str(), "--lut",
+          lut_files[0].c_str(), "--lut", lut_files[1].c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  EpisodeParams p = fast();
+  EpisodeParams p = fast();  // no LUTs here: the stack is the other process
   p.bridge_socket = socket;
   p.bridge_timeout_s = 20.0;
   const EpisodeResult remote = run_episode(s, chair(), p);
@@ -179,6 +191,24 @@ TEST(ClosedLoop, TwoProcessModeGivesTheSameEpisodeAsInProcess) {
     ASSERT_EQ(remote.trajectory[i].x_m, local.trajectory[i].x_m) << "t " << local.trajectory[i].t_s;
     ASSERT_EQ(remote.trajectory[i].y_m, local.trajectory[i].y_m) << "t " << local.trajectory[i].t_s;
     ASSERT_EQ(remote.trajectory[i].state, local.trajectory[i].state) << "t " << local.trajectory[i].t_s;
+  }
+}
+
+TEST(ClosedLoop, ALutThatFitsNoSensorIsRefusedBeforeTheEpisode) {
+  EpisodeParams p = fast();
+  DepthLut small;
+  small.serial = "qvga";
+  small.width = 320;
+  small.height = 240;
+  small.a.assign(320 * 240, 0.0f);
+  small.b.assign(320 * 240, 0.0f);
+  small.c.assign(320 * 240, 1.0f);
+  p.luts.emplace_back(small);
+  try {
+    run_episode(doorway(0.9, -2.0, 0.0, 0.0), chair(), p);
+    FAIL() << "a 320x240 LUT for a 640x480 sensor was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("depth LUT of qvga is 320x240, sensor 0 640x480"), std::string::npos) << e.what();
   }
 }
 
