@@ -24,14 +24,14 @@ struct Pass {
   int width{0};
   int height{0};
   std::vector<float> inv_z;        // the nearest surface so far (1/m); 1/far where nothing
-  std::vector<std::int32_t> tri;   // its triangle, -1 where nothing
+  std::vector<std::int32_t> tri;   // its triangle, -1 where nothing (the camera's pass only)
 
-  void clear(int w, int h, float inv_far) {
+  void clear(int w, int h, float inv_far, bool with_ids) {
     width = w;
     height = h;
     const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
     inv_z.assign(n, inv_far);
-    tri.assign(n, -1);
+    if (with_ids) tri.assign(n, -1);
   }
 };
 
@@ -68,7 +68,9 @@ struct RayTable {
 // x where the edge p -> q (p.v < q.v) crosses row y.
 inline double edge_x(const Point2& p, const Point2& q, double y) { return p.u + (y - p.v) * (q.u - p.u) / (q.v - p.v); }
 
-// Fills the rows of one screen triangle: inverse depth inv_z(u, v) = A u + B v + C.
+// Fills the rows of one screen triangle: inverse depth inv_z(u, v) = A u + B v + C; with_ids:
+// the triangle's id too (the projector's pass needs depth only).
+template <bool with_ids>
 void scan_triangle(Point2 p0, Point2 p1, Point2 p2, double A, double B, double C, std::int32_t id, Pass& pass) {
   if (p1.v < p0.v) std::swap(p0, p1);
   if (p2.v < p1.v) std::swap(p1, p2);
@@ -94,22 +96,26 @@ void scan_triangle(Point2 p0, Point2 p1, Point2 p2, double A, double B, double C
     const int xb = std::min(w - 1, static_cast<int>(std::floor(hi)));
     if (xa > xb) continue;
     float* __restrict z = pass.inv_z.data() + static_cast<std::ptrdiff_t>(y) * w;
-    std::int32_t* __restrict t = pass.tri.data() + static_cast<std::ptrdiff_t>(y) * w;
     const auto start = static_cast<float>(A * xa + B * yd + C);
     const auto step = static_cast<float>(A);
     const int n = xb - xa + 1;
     z += xa;
-    t += xa;
-    for (int k = 0; k < n; ++k) {  // branch-free, so it vectorises
-      const float iz = start + step * static_cast<float>(k);
-      const bool nearer = iz > z[k];
-      z[k] = nearer ? iz : z[k];
-      t[k] = nearer ? id : t[k];
+    if constexpr (with_ids) {
+      std::int32_t* __restrict t = pass.tri.data() + static_cast<std::ptrdiff_t>(y) * w + xa;
+      for (int k = 0; k < n; ++k) {  // branch-free, so it vectorises
+        const float iz = start + step * static_cast<float>(k);
+        const bool nearer = iz > z[k];
+        z[k] = nearer ? iz : z[k];
+        t[k] = nearer ? id : t[k];
+      }
+    } else {
+      for (int k = 0; k < n; ++k) z[k] = std::max(z[k], start + step * static_cast<float>(k));
     }
   }
 }
 
 // Rasterises one triangle (in this pass's optical frame) after clipping it at the near plane.
+template <bool with_ids>
 void rasterise(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, std::int32_t id,
                const DepthIntrinsics& in, double near_m, double far_m, Pass& pass) {
   if (a.z() < near_m && b.z() < near_m && c.z() < near_m) return;
@@ -151,8 +157,8 @@ void rasterise(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::
     v_max = std::max(v_max, img[i].v);
   }
   if (u_max < 0.0 || v_max < 0.0 || u_min > pass.width - 1 || v_min > pass.height - 1) return;
-  scan_triangle(img[0], img[1], img[2], A, B, C, id, pass);
-  if (count == 4) scan_triangle(img[0], img[2], img[3], A, B, C, id, pass);
+  scan_triangle<with_ids>(img[0], img[1], img[2], A, B, C, id, pass);
+  if (count == 4) scan_triangle<with_ids>(img[0], img[2], img[3], A, B, C, id, pass);
 }
 
 class SoftwareBackend final : public RenderBackend {
@@ -181,8 +187,8 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
   const int w = in.width_px;
   const int h = in.height_px;
   const auto inv_far = static_cast<float>(1.0 / req.far_m);
-  camera_.clear(w, h, inv_far);
-  if (req.projector) projector_.clear(w, h, inv_far);
+  camera_.clear(w, h, inv_far, true);
+  if (req.projector) projector_.clear(w, h, inv_far, false);
   rays_.ensure(in);
   surfaces_.clear();
 
@@ -197,6 +203,11 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
         const SceneVertex& sv = mesh_.vertices[mesh_.indices[k + static_cast<std::uint32_t>(j)]];
         p[j] = M * Eigen::Vector4d(sv.pos[0], sv.pos[1], sv.pos[2], 1.0);
       }
+      // Every part is a closed solid with outward normals, so a face turned away from both the
+      // camera and the projector is hidden behind the solid's own front faces: skip it.
+      const SceneVertex& v0 = mesh_.vertices[mesh_.indices[k]];
+      const Eigen::Vector3d outward = M.leftCols<3>() * Eigen::Vector3d(v0.normal[0], v0.normal[1], v0.normal[2]);
+      if (outward.dot(p[0]) > 0.0 && (!req.projector || outward.dot(p[0] - o) > 0.0)) continue;
       const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
       const double len = n.norm();
       if (!(len > 0.0)) continue;
@@ -204,8 +215,8 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
       const Eigen::Vector3f nu = (n / len).cast<float>();
       surfaces_.push_back({nu.x(), nu.y(), nu.z(),
                            static_cast<std::uint8_t>(mesh_.vertices[mesh_.indices[k]].material + 0.5f)});
-      rasterise(p[0], p[1], p[2], id, in, req.near_m, req.far_m, camera_);
-      if (req.projector) rasterise(p[0] - o, p[1] - o, p[2] - o, id, pin, req.near_m, req.far_m, projector_);
+      rasterise<true>(p[0], p[1], p[2], id, in, req.near_m, req.far_m, camera_);
+      if (req.projector) rasterise<false>(p[0] - o, p[1] - o, p[2] - o, id, pin, req.near_m, req.far_m, projector_);
     }
   }
 
@@ -228,7 +239,6 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
   const float* __restrict x_of_u = rays_.x_of_u.data();
   const float* __restrict inv_norm = rays_.inv_norm.data();
   const Surface* __restrict surfaces = surfaces_.data();
-  const std::int32_t* __restrict p_tri = projector_.tri.data();
   const float* __restrict p_inv_z = projector_.inv_z.data();
   const bool projector = req.projector;
 
@@ -275,7 +285,8 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
       std::uint8_t lit = 0;
       if (pz > 0.0f && fu >= 0.0f && fv >= 0.0f && fu < wf && fv < hf) {
         const auto ti = static_cast<std::size_t>(static_cast<int>(fv) * w + static_cast<int>(fu));
-        const float texel = p_tri[ti] >= 0 ? 1.0f / p_inv_z[ti] : 1e9f;
+        // Where the projector sees nothing its depth is the far plane, beyond every camera pixel.
+        const float texel = 1.0f / p_inv_z[ti];
         lit = pz <= texel + shadow_tolerance_m(pz) ? 1 : 0;
       }
       lit_out[i] = lit;
