@@ -19,6 +19,11 @@ class ParamReader;
 struct DoorTrackerParams {
   double gate_m{0.25};          // a detection within this of the track's centre is the same door ...
   double gate_yaw_rad{0.26};    // ... and within this of its yaw (15 deg)
+  // ... and within this of its width. A door's width does not change: a detection that differs
+  // by more (a jamb lost behind a leaf that returns nothing, the opening run on to the wall
+  // beyond it) keeps an offered door's track alive but does not move it; before the door is
+  // offered it starts the track afresh.
+  double gate_width_m{0.15};
   int min_hits{8};              // detections (no 10 misses in a row between them) before the door is available
   int max_misses{10};           // frames without a detection before the track is dropped
   double gain{0.3};             // weight of a new detection in the filtered pose (0..1]

@@ -58,6 +58,42 @@ TEST(DoorTracker, OneOffDetectionsAreNotOfferedAndOutliersDoNotMoveAnOfferedDoor
   EXPECT_EQ(tracker.track()->misses, 1);
 }
 
+// paper_00143: close to a door whose leaf is swung towards the chair (and returns nothing at a
+// grazing angle), the opening runs on past the hidden jamb to the wall beyond the leaf: a
+// detection 0.47 m too wide, its centre 0.24 m over. It must not pull the offered door along.
+TEST(DoorTracker, ADetectionOfAnotherWidthDoesNotMoveAnOfferedDoor) {
+  DoorTracker tracker;
+  Rng rng = rng_for(4, "tracker");
+  const Transform2<frame::Odom, frame::Vehicle> T;
+  // Before the door is offered, a detection of another width starts the track afresh.
+  tracker.update(T, seen_from(T, {2.0, 0.0}, 0.0, rng));
+  DoorDetection wide = seen_from(T, {2.0, -0.24}, 0.0, rng);
+  wide.width_m = 1.37;
+  tracker.update(T, wide);
+  ASSERT_TRUE(tracker.track().has_value());
+  EXPECT_EQ(tracker.track()->id, 2u);
+  EXPECT_EQ(tracker.track()->hits, 1);
+  EXPECT_NEAR(tracker.track()->width_m, 1.37, 1e-9);
+
+  tracker.reset();
+  for (int k = 0; k < DoorTrackerParams{}.min_hits; ++k) tracker.update(T, seen_from(T, {2.0, 0.0}, 0.005, rng));
+  ASSERT_TRUE(tracker.available());
+  const TrackedDoor before = *tracker.track();
+  tracker.update(T, std::nullopt);
+  for (int k = 0; k < 3 * DoorTrackerParams{}.max_misses; ++k) tracker.update(T, wide);
+  ASSERT_TRUE(tracker.available()) << "the door is still seen: the track lives on";
+  EXPECT_EQ(tracker.track()->id, before.id);
+  EXPECT_EQ(tracker.track()->misses, 0);
+  EXPECT_EQ(tracker.track()->width_m, before.width_m);
+  EXPECT_EQ(tracker.track()->centre_odom_m, before.centre_odom_m);
+  // A detection of its own width still refines it.
+  DoorDetection good = seen_from(T, {2.0, 0.05}, 0.0, rng);
+  good.width_m = before.width_m + 0.05;
+  tracker.update(T, good);
+  EXPECT_GT(tracker.track()->width_m, before.width_m);
+  EXPECT_GT(tracker.track()->centre_odom_m.y(), before.centre_odom_m.y());
+}
+
 TEST(DoorTracker, ALostDoorIsDroppedAfterMaxMisses) {
   DoorTrackerParams p;
   p.max_misses = 3;
