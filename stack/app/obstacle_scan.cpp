@@ -35,16 +35,19 @@ void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanPara
   std::vector<int> count(static_cast<std::size_t>(bins));
   std::vector<float> nearest(static_cast<std::size_t>(bins));
   std::vector<int> nearest_row(static_cast<std::size_t>(bins));
+  std::vector<int> any_count(static_cast<std::size_t>(bins));  // every return, floor included
+  std::vector<float> farthest_in(static_cast<std::size_t>(bins));
+  std::vector<int> farthest_row_in(static_cast<std::size_t>(bins));
   for (int u = 0; u < d.width; u += p.column_step) {
     std::fill(count.begin(), count.end(), 0);
-    float farthest = 0.0f;
-    int farthest_row = 0;
+    std::fill(any_count.begin(), any_count.end(), 0);
     for (int v = 0; v < d.height; ++v) {
       const float x = d.at(u, v);
       if (x <= 0.0f || x > p.max_range_m) continue;
-      if (x > farthest) {
-        farthest = x;
-        farthest_row = v;
+      const auto a = static_cast<std::size_t>(x / bin);
+      if (any_count[a]++ == 0 || x > farthest_in[a]) {
+        farthest_in[a] = x;
+        farthest_row_in[a] = v;
       }
       const double h = d.z_at(v, x) - floor_z_F;
       if (h < p.min_height_m || h > p.max_height_m) continue;
@@ -66,11 +69,19 @@ void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanPara
         break;
       }
     }
-    if (!have && farthest > 0.0f) {
-      ray.origin_m = origin_of(u, farthest_row);
-      ray.end_m = centre + Eigen::Vector2d(farthest, d.y_at(u, farthest));
-      ray.hit = false;
-      have = true;
+    if (!have) {
+      // Seen free only as far as min_pixels returns agree: a lone far pixel (an edge's lateral
+      // jitter or a flying pixel past a surface that returns nothing, like a leaf's face at a
+      // grazing angle) does not clear what stands in front of it.
+      for (std::size_t b = count.size() - 1; b-- > 0;) {
+        if (any_count[b] + any_count[b + 1] < p.min_pixels || (any_count[b] == 0 && any_count[b + 1] == 0)) continue;
+        const std::size_t f = any_count[b + 1] > 0 ? b + 1 : b;
+        ray.origin_m = origin_of(u, farthest_row_in[f]);
+        ray.end_m = centre + Eigen::Vector2d(farthest_in[f], d.y_at(u, farthest_in[f]));
+        ray.hit = false;
+        have = true;
+        break;
+      }
     }
     if (have) out.rays.push_back(ray);
   }

@@ -2,7 +2,8 @@
 // The costmap's view of one fused frame: per column of I_D, the nearest
 // obstacle-band return (enough pixels agreeing, so one flying pixel does not
 // mark a cell) ends a ray; a column without one is seen free as far as its
-// farthest return. Rays start at F's origin (the vehicle frame).
+// farthest returns agree (so one stray far pixel does not clear what stands in
+// front of it). Rays start at the sensor that saw the pixel.
 
 #include "stack/mapping/costmap.h"
 #include "stack/perception/warp_fuse.h"

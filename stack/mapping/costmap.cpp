@@ -19,6 +19,7 @@ void load(ParamReader& r, CostmapParams& p) {
   r.field("decay_m", p.decay_m);
   r.field("hit_weight", p.hit_weight);
   r.field("miss_weight", p.miss_weight);
+  r.field("graze_m", p.graze_m);
   r.field("max_log_odds", p.max_log_odds);
   r.field("min_log_odds", p.min_log_odds);
   r.field("occupied_log_odds", p.occupied_log_odds);
@@ -41,6 +42,7 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
   log_odds_.assign(cells, 0);
   seen_.assign(cells, 0);
   hit_stamp_.assign(cells, 0);
+  hit_at_.assign(cells, Eigen::Vector2f(0.5f, 0.5f));
   distance_m_.assign(cells, static_cast<float>(params_.size_m));
   origin_m_ = Eigen::Vector2d::Constant(-0.5 * n_ * params_.resolution_m);
   const AxisBox2 box = footprint.bounds();
@@ -95,6 +97,7 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
   const int sy = static_cast<int>(std::lround(off.y() / params_.resolution_m));
   std::vector<std::int8_t> lo(log_odds_.size(), 0);
   std::vector<std::uint8_t> seen(seen_.size(), 0);
+  std::vector<Eigen::Vector2f> at(hit_at_.size(), Eigen::Vector2f(0.5f, 0.5f));
   for (int iy = 0; iy < n_; ++iy) {
     const int oy = iy + sy;
     if (oy < 0 || oy >= n_) continue;
@@ -103,10 +106,12 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
       if (ox < 0 || ox >= n_) continue;
       lo[static_cast<std::size_t>(index(ix, iy))] = log_odds_[static_cast<std::size_t>(index(ox, oy))];
       seen[static_cast<std::size_t>(index(ix, iy))] = seen_[static_cast<std::size_t>(index(ox, oy))];
+      at[static_cast<std::size_t>(index(ix, iy))] = hit_at_[static_cast<std::size_t>(index(ox, oy))];
     }
   }
   log_odds_.swap(lo);
   seen_.swap(seen);
+  hit_at_.swap(at);
   std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
   origin_m_ += Eigen::Vector2d(sx, sy) * params_.resolution_m;
 }
@@ -117,6 +122,7 @@ void RollingCostmap::set_occupied(const Eigen::Vector2d& p, bool occupied) {
   const auto i = static_cast<std::size_t>(index(ix, iy));
   seen_[i] = 1;
   log_odds_[i] = static_cast<std::int8_t>(occupied ? params_.max_log_odds : params_.min_log_odds);
+  hit_at_[i] = ((p - origin_m_) / params_.resolution_m - Eigen::Vector2d(ix, iy)).cast<float>();
 }
 
 void RollingCostmap::mark(int x, int y) {
@@ -128,19 +134,30 @@ void RollingCostmap::mark(int x, int y) {
   log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + params_.hit_weight, params_.min_log_odds, params_.max_log_odds));
 }
 
-// Bresenham from (x0, y0) to (x1, y1): misses on the way (and at the end of a free
-// ray), except in cells this scan hit.
-void RollingCostmap::trace(int x0, int y0, int x1, int y1, bool hit) {
+// Bresenham along the ray's cells: misses on the way (and at the end of a free ray), except in
+// cells this scan hit, and in occupied cells the ray passes farther than graze_m from their hit.
+void RollingCostmap::trace(const RayEnd& ray) {
+  const int x0 = ray.x0, y0 = ray.y0, x1 = ray.x, y1 = ray.y;
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int stx = x0 < x1 ? 1 : -1, sty = y0 < y1 ? 1 : -1;
+  const float graze = static_cast<float>(params_.graze_m / params_.resolution_m);  // in cells
+  const Eigen::Vector2f dir = ray.to - ray.from;
+  const float len2 = dir.squaredNorm();
   int err = dx + dy;
   int x = x0, y = y0;
   for (;;) {
     const bool last = x == x1 && y == y1;
-    if (x >= 0 && y >= 0 && x < n_ && y < n_ && !(last && hit)) {
+    if (x >= 0 && y >= 0 && x < n_ && y < n_ && !(last && ray.hit)) {
       const auto i = static_cast<std::size_t>(index(x, y));
       seen_[i] = 1;
-      if (hit_stamp_[i] != scan_) {
+      bool clears = hit_stamp_[i] != scan_;
+      if (clears && graze > 0.0f && log_odds_[i] >= params_.occupied_log_odds && len2 > 0.0f) {
+        // The hit's distance from the ray (a segment, in cells).
+        const Eigen::Vector2f p = Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) + hit_at_[i];
+        const float s = std::clamp((p - ray.from).dot(dir) / len2, 0.0f, 1.0f);
+        clears = (ray.from + s * dir - p).norm() <= graze;
+      }
+      if (clears) {
         log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] - params_.miss_weight, params_.min_log_odds, params_.max_log_odds));
       }
     }
@@ -178,12 +195,16 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
     }
     const Eigen::Vector2d ec = (end - origin_m_) / params_.resolution_m;
     ends.push_back({static_cast<int>(std::floor(oc.x())), static_cast<int>(std::floor(oc.y())), static_cast<int>(std::floor(ec.x())),
-                    static_cast<int>(std::floor(ec.y())), hit});
+                    static_cast<int>(std::floor(ec.y())), hit, oc.cast<float>(), ec.cast<float>()});
   }
   for (const RayEnd& c : ends) {
-    if (c.hit) mark(c.x, c.y);
+    if (!c.hit) continue;
+    mark(c.x, c.y);
+    if (c.x >= 0 && c.y >= 0 && c.x < n_ && c.y < n_) {
+      hit_at_[static_cast<std::size_t>(index(c.x, c.y))] = c.to - Eigen::Vector2f(static_cast<float>(c.x), static_cast<float>(c.y));
+    }
   }
-  for (const RayEnd& c : ends) trace(c.x0, c.y0, c.x, c.y, c.hit);
+  for (const RayEnd& c : ends) trace(c);
   if (params_.clear_under_footprint) {
     for (const Eigen::Vector2d& q : under_) {
       int ix = 0, iy = 0;

@@ -35,6 +35,10 @@ struct CostmapParams {
   // at every scan: the chair stands there, so nothing else can. This forgets a
   // pedestrian who walked through the sensors' near blind zone, which no ray can clear.
   bool clear_under_footprint{true};
+  // An occupied cell is cleared only by a ray that passes within this of where it was last hit.
+  // A ray grazing a thin obstacle's edge (a door leaf seen end-on, 4.5 cm) crosses its 5 cm cell
+  // without touching it; 0: any ray through the cell clears it.
+  double graze_m{0.02};
 };
 void load(ParamReader& r, CostmapParams& p);
 
@@ -95,9 +99,14 @@ class RollingCostmap {
   const std::vector<Eigen::Vector2d>& outline_samples() const { return outline_; }  // vehicle frame
 
  private:
+  struct RayEnd {
+    int x0, y0, x, y;
+    bool hit;
+    Eigen::Vector2f from, to;  // the ray in continuous cell coordinates
+  };
   int index(int ix, int iy) const { return iy * n_ + ix; }
   bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
-  void trace(int x0, int y0, int x1, int y1, bool hit);
+  void trace(const RayEnd& ray);
   void mark(int x, int y);
 
   CostmapParams params_;
@@ -106,11 +115,8 @@ class RollingCostmap {
   std::vector<std::int8_t> log_odds_;
   std::vector<std::uint8_t> seen_;
   std::vector<std::uint32_t> hit_stamp_;  // the scan that last hit each cell (misses skip this scan's hits)
+  std::vector<Eigen::Vector2f> hit_at_;   // where in its cell (0..1, 0..1) each cell was last hit
   std::uint32_t scan_{0};
-  struct RayEnd {
-    int x0, y0, x, y;
-    bool hit;
-  };
   std::vector<RayEnd> ends_;  // reused per scan
   std::vector<float> distance_m_;
   std::vector<Eigen::Vector2d> outline_;

@@ -59,6 +59,41 @@ TEST(Costmap, AMovedObstacleIsClearedByLaterRays) {
   EXPECT_EQ(far.state_at({4.2, 0.0}), CellState::kUnknown);
 }
 
+// paper_00015: a door leaf seen end-on (4.5 cm) is one cell; rays from the other sensor that
+// pass its edge a few centimetres away, to the wall beyond, cross that cell. They must not wipe
+// it; a ray through where it was hit (the leaf gone) still does.
+TEST(Costmap, ARayGrazingAThinObstacleLeavesItARayThroughItClearsIt) {
+  // The leaf's end at y = 0.012, inside the cell of y 0.00 .. 0.05. Rays along x stay in one row
+  // of cells, so which cells they cross is exact.
+  const Eigen::Vector2d edge(1.512, 0.012);
+  const auto along = [](double y, bool hit, double to_x) {
+    ObstacleScan s;
+    s.rays.push_back({Eigen::Vector2d(0.3, y), Eigen::Vector2d(to_x, y), hit});
+    return s;
+  };
+  const auto hit_it = [&](RollingCostmap& map) {
+    for (int i = 0; i < 3; ++i) map.update(along(edge.y(), true, edge.x()), Pose{});
+    ASSERT_EQ(map.state_at(edge), CellState::kOccupied);
+  };
+  // Grazing: rays 3.0 and 3.5 cm beside the edge, through the same cell, to a wall at 3 m.
+  ObstacleScan grazing = along(0.042, false, 3.0);
+  grazing.rays.push_back(along(0.047, false, 3.0).rays.front());
+  RollingCostmap map({}, chair_footprint());
+  hit_it(map);
+  for (int i = 0; i < 30; ++i) map.update(grazing, Pose{});
+  EXPECT_EQ(map.state_at(edge), CellState::kOccupied);
+  // With graze_m = 0 (any ray through the cell clears it) they wipe it.
+  CostmapParams any;
+  any.graze_m = 0.0;
+  RollingCostmap old(any, chair_footprint());
+  hit_it(old);
+  for (int i = 0; i < 30; ++i) old.update(grazing, Pose{});
+  EXPECT_EQ(old.state_at(edge), CellState::kFree);
+  // A ray through where it was hit (the leaf has gone) clears it.
+  for (int i = 0; i < 10; ++i) map.update(along(0.015, false, 3.0), Pose{});
+  EXPECT_EQ(map.state_at(edge), CellState::kFree);
+}
+
 TEST(Costmap, WhatTheChairDroveOntoIsForgottenWhatIsBesideItIsNot) {
   // Someone seen 0.62 m ahead (then in the near blind zone, so no ray clears them) and a wall
   // 0.1 m beside the chair's side. The chair moves 0.6 m forward: the cells it now stands on
