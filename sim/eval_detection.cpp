@@ -97,6 +97,9 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
                                            const EvalDetectionParams& params) {
   std::vector<PoseResult> results;
   WarpFuse fuse(chair.sensors);
+  for (std::size_t k = 0; k < params.luts.size() && k < chair.sensors.size(); ++k) {
+    if (params.luts[k]) fuse.set_lut(k, &*params.luts[k]);
+  }
   const HistogramParams hp;
   FeatureDetector features;
   const DoorValidationParams vp;

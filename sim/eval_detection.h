@@ -4,11 +4,13 @@
 // against the scenario's ground truth (CoPilot §4 evaluation).
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/sensor/structured_light_model.h"
 #include "stack/core/chair_model.h"
+#include "stack/perception/depth_lut.h"
 #include "worlds/scenario.h"
 
 namespace copilot::sim {
@@ -30,6 +32,8 @@ struct EvalDetectionParams {
   // a depth step, seen only with something beside it (0: the edge alone).
   double wall_beside_m{0.15};
   StructuredLightParams sensor;
+  // The perception's depth LUTs, one per chair sensor (calibrate_simulated_chair), or empty: raw depth.
+  std::vector<std::optional<DepthLut>> luts;
   // If set, a top-down picture of every missed or wrong pose goes here: the world, the chair,
   // each column's boundary, and every opening found with why it was rejected.
   std::string pictures_dir;

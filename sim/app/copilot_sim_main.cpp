@@ -239,7 +239,7 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
 
 int cmd_eval_detection(const std::string& dir, const std::string& detector, const std::string& json_path,
                        const std::string& pictures_dir, const std::string& urdf, const sim::StructuredLightParams& params,
-                       double wall_beside_m) {
+                       double wall_beside_m, const std::string& calibration) {
   sim::EvalDetectionParams ep;
   ep.wall_beside_m = wall_beside_m;
   ep.detector = sim::parse_detector(detector, "--detector");
@@ -259,10 +259,12 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
   for (const auto& f : files) scenarios.push_back(worlds::load_scenario(f));
   const ChairModel chair = load_chair_model(urdf);
   ep.sensor = params;
+  if (calibration == "sim") ep.luts = sim::calibrate_simulated_chair(chair, params);
   const auto results = sim::evaluate_detection(scenarios, chair, ep);
   const sim::EvalSummary s = sim::summarize(results);
-  std::printf("%zu scenarios from %s, %d poses, detector %s, sensor %s\n", scenarios.size(), dir.c_str(), s.poses,
-              sim::name(ep.detector), params.preset.c_str());
+  std::printf("%zu scenarios from %s, %d poses, detector %s, sensor %s (%s)\n", scenarios.size(), dir.c_str(), s.poses,
+              sim::name(ep.detector), params.preset.c_str(),
+              ep.luts.empty() ? "raw depth" : "units calibrated on the simulated rig");
   std::printf("  recall, door in view at %.0f-%.0f m: %d / %d = %.1f %%\n", ep.min_distance_m, ep.max_distance_m, s.true_positives,
               s.positives_in_range, 100.0 * s.recall());
   std::printf("    (in view: both jamb edges and %.0f cm of wall beside each, --wall-beside)\n", 100.0 * ep.wall_beside_m);
@@ -394,6 +396,7 @@ int main(int argc, char** argv) {
   wall->add_option("--out", out_dir, "output folder")->required();
   add_sensor_options(wall);
 
+  std::string calibration = "sim";
   std::string scenarios_dir;
   std::string detector = "histogram";
   std::string json_path, pictures_dir;
@@ -404,6 +407,8 @@ int main(int argc, char** argv) {
   eval->add_option("--pictures", pictures_dir, "draw every missed or wrong pose, and every door found more than 5 cm off in width or centre or 5 deg in yaw, here (PNG): from above (world, chair, column boundaries, openings and why each was rejected) and the fused image");
   eval->add_option("--preset", preset, "sensor model: ideal, quadratic, carmine-1.09")->capture_default_str();
   eval->add_option("--wall-beside", wall_beside_m, "a door counts towards recall when each jamb edge and the wall this far (m) beyond it are in view (0: the edges alone)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  eval->add_option("--calibration", calibration, "the perception's depth LUTs: sim (calibrate each simulated unit on the rig first) or none (raw depth)")
+      ->capture_default_str()->check(CLI::IsMember({"sim", "none"}));
   eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
 
   std::string stack_config;
@@ -416,7 +421,6 @@ int main(int argc, char** argv) {
   std::string bridge, trajectory_out;
   run->add_option("--bridge", bridge, "run the stack out of process: wait for `copilot --depth bridge://SOCKET --depth bridge://SOCKET --can bridge://SOCKET`");
   run->add_option("--trajectory", trajectory_out, "write the ground-truth trajectory CSV here");
-  std::string calibration = "sim";
   std::vector<std::string> run_luts;
   run->add_option("--calibration", calibration, "the stack's depth LUTs: sim (calibrate each simulated unit on the rig first, as a real chair's are) or none (raw depth, the distortion uncorrected)")
       ->capture_default_str()->check(CLI::IsMember({"sim", "none"}));
@@ -436,7 +440,8 @@ int main(int argc, char** argv) {
     if (*gen) return cmd_generate(profile, count, seed, out_dir);
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);
-    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, pictures_dir, urdf, sensor_params(preset, "", ""), wall_beside_m);
+    if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, pictures_dir, urdf, sensor_params(preset, "", ""), wall_beside_m,
+                                          calibration);
     if (*render) return cmd_render(scenario, sensor, time_s, out_dir, urdf, sensor_params(preset, sensor_config, distortion), frame);
     if (*wall) {
       return cmd_wall_capture(sensor, depths, tilt_deg, frames, out_dir, urdf, sensor_params(preset, sensor_config, distortion),

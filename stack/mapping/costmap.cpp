@@ -20,6 +20,7 @@ void load(ParamReader& r, CostmapParams& p) {
   r.field("hit_weight", p.hit_weight);
   r.field("miss_weight", p.miss_weight);
   r.field("graze_m", p.graze_m);
+  r.field("graze_min_hits", p.graze_min_hits);
   r.field("max_log_odds", p.max_log_odds);
   r.field("min_log_odds", p.min_log_odds);
   r.field("occupied_log_odds", p.occupied_log_odds);
@@ -29,6 +30,8 @@ void load(ParamReader& r, CostmapParams& p) {
   r.ensure(p.max_range_m > 0.0 && p.decay_m > 0.0 && p.margin_m >= 0.0, "max_range_m",
            "max_range_m and decay_m must be positive, margin_m not negative");
   r.ensure(p.hit_weight > 0 && p.miss_weight >= 0, "hit_weight", "hit_weight > 0, miss_weight >= 0");
+  r.ensure(p.graze_m >= 0.0 && p.graze_min_hits >= 1 && p.graze_min_hits <= 255, "graze_m",
+           "graze_m >= 0, graze_min_hits in 1..255");
   r.ensure(p.min_log_odds < 0 && p.max_log_odds > 0 && p.max_log_odds <= 100 && p.min_log_odds >= -100,
            "max_log_odds", "need -100 <= min_log_odds < 0 < max_log_odds <= 100");
   r.ensure(p.occupied_log_odds > 0 && p.occupied_log_odds <= p.max_log_odds, "occupied_log_odds",
@@ -43,6 +46,7 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
   seen_.assign(cells, 0);
   hit_stamp_.assign(cells, 0);
   hit_at_.assign(cells, Eigen::Vector2f(0.5f, 0.5f));
+  hits_.assign(cells, 0);
   distance_m_.assign(cells, static_cast<float>(params_.size_m));
   origin_m_ = Eigen::Vector2d::Constant(-0.5 * n_ * params_.resolution_m);
   const AxisBox2 box = footprint.bounds();
@@ -86,6 +90,7 @@ CellState RollingCostmap::state_at(const Eigen::Vector2d& p) const {
 
 void RollingCostmap::clear() {
   std::fill(log_odds_.begin(), log_odds_.end(), std::int8_t{0});
+  std::fill(hits_.begin(), hits_.end(), std::uint8_t{0});
   std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
   refresh();
 }
@@ -98,6 +103,7 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
   std::vector<std::int8_t> lo(log_odds_.size(), 0);
   std::vector<std::uint8_t> seen(seen_.size(), 0);
   std::vector<Eigen::Vector2f> at(hit_at_.size(), Eigen::Vector2f(0.5f, 0.5f));
+  std::vector<std::uint8_t> hits(hits_.size(), 0);
   for (int iy = 0; iy < n_; ++iy) {
     const int oy = iy + sy;
     if (oy < 0 || oy >= n_) continue;
@@ -107,11 +113,13 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
       lo[static_cast<std::size_t>(index(ix, iy))] = log_odds_[static_cast<std::size_t>(index(ox, oy))];
       seen[static_cast<std::size_t>(index(ix, iy))] = seen_[static_cast<std::size_t>(index(ox, oy))];
       at[static_cast<std::size_t>(index(ix, iy))] = hit_at_[static_cast<std::size_t>(index(ox, oy))];
+      hits[static_cast<std::size_t>(index(ix, iy))] = hits_[static_cast<std::size_t>(index(ox, oy))];
     }
   }
   log_odds_.swap(lo);
   seen_.swap(seen);
   hit_at_.swap(at);
+  hits_.swap(hits);
   std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
   origin_m_ += Eigen::Vector2d(sx, sy) * params_.resolution_m;
 }
@@ -122,6 +130,7 @@ void RollingCostmap::set_occupied(const Eigen::Vector2d& p, bool occupied) {
   const auto i = static_cast<std::size_t>(index(ix, iy));
   seen_[i] = 1;
   log_odds_[i] = static_cast<std::int8_t>(occupied ? params_.max_log_odds : params_.min_log_odds);
+  hits_[i] = occupied ? 255 : 0;
   hit_at_[i] = ((p - origin_m_) / params_.resolution_m - Eigen::Vector2d(ix, iy)).cast<float>();
 }
 
@@ -131,6 +140,7 @@ void RollingCostmap::mark(int x, int y) {
   if (hit_stamp_[i] == scan_) return;  // one hit per cell per scan
   hit_stamp_[i] = scan_;
   seen_[i] = 1;
+  if (hits_[i] < 255) ++hits_[i];
   log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + params_.hit_weight, params_.min_log_odds, params_.max_log_odds));
 }
 
@@ -151,7 +161,8 @@ void RollingCostmap::trace(const RayEnd& ray) {
       const auto i = static_cast<std::size_t>(index(x, y));
       seen_[i] = 1;
       bool clears = hit_stamp_[i] != scan_;
-      if (clears && graze > 0.0f && log_odds_[i] >= params_.occupied_log_odds && len2 > 0.0f) {
+      if (clears && graze > 0.0f && hits_[i] >= params_.graze_min_hits && log_odds_[i] >= params_.occupied_log_odds &&
+          len2 > 0.0f) {
         // The hit's distance from the ray (a segment, in cells).
         const Eigen::Vector2f p = Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) + hit_at_[i];
         const float s = std::clamp((p - ray.from).dot(dir) / len2, 0.0f, 1.0f);
@@ -159,6 +170,7 @@ void RollingCostmap::trace(const RayEnd& ray) {
       }
       if (clears) {
         log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] - params_.miss_weight, params_.min_log_odds, params_.max_log_odds));
+        if (log_odds_[i] < params_.occupied_log_odds) hits_[i] = 0;
       }
     }
     if (last) break;
@@ -212,6 +224,7 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
       const auto i = static_cast<std::size_t>(index(ix, iy));
       seen_[i] = 1;
       log_odds_[i] = static_cast<std::int8_t>(params_.min_log_odds);
+      hits_[i] = 0;
     }
   }
   refresh();

@@ -35,10 +35,12 @@ struct CostmapParams {
   // at every scan: the chair stands there, so nothing else can. This forgets a
   // pedestrian who walked through the sensors' near blind zone, which no ray can clear.
   bool clear_under_footprint{true};
-  // An occupied cell is cleared only by a ray that passes within this of where it was last hit.
-  // A ray grazing a thin obstacle's edge (a door leaf seen end-on, 4.5 cm) crosses its 5 cm cell
-  // without touching it; 0: any ray through the cell clears it.
+  // A cell hit in graze_min_hits scans (a surface seen steadily, not a few stray returns) is
+  // cleared only by a ray that passes within graze_m of where it was last hit: a ray grazing a
+  // thin obstacle's edge (a door leaf seen end-on, 4.5 cm) crosses its 5 cm cell without
+  // touching it. graze_m = 0: any ray through a cell clears it.
   double graze_m{0.02};
+  int graze_min_hits{10};
 };
 void load(ParamReader& r, CostmapParams& p);
 
@@ -116,6 +118,7 @@ class RollingCostmap {
   std::vector<std::uint8_t> seen_;
   std::vector<std::uint32_t> hit_stamp_;  // the scan that last hit each cell (misses skip this scan's hits)
   std::vector<Eigen::Vector2f> hit_at_;   // where in its cell (0..1, 0..1) each cell was last hit
+  std::vector<std::uint8_t> hits_;        // scans that hit each cell since it was last free (saturating)
   std::uint32_t scan_{0};
   std::vector<RayEnd> ends_;  // reused per scan
   std::vector<float> distance_m_;

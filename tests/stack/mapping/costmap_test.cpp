@@ -61,7 +61,7 @@ TEST(Costmap, AMovedObstacleIsClearedByLaterRays) {
 
 // paper_00015: a door leaf seen end-on (4.5 cm) is one cell; rays from the other sensor that
 // pass its edge a few centimetres away, to the wall beyond, cross that cell. They must not wipe
-// it; a ray through where it was hit (the leaf gone) still does.
+// it once it has been seen steadily; a ray through where it was hit (the leaf gone) still does.
 TEST(Costmap, ARayGrazingAThinObstacleLeavesItARayThroughItClearsIt) {
   // The leaf's end at y = 0.012, inside the cell of y 0.00 .. 0.05. Rays along x stay in one row
   // of cells, so which cells they cross is exact.
@@ -71,22 +71,28 @@ TEST(Costmap, ARayGrazingAThinObstacleLeavesItARayThroughItClearsIt) {
     s.rays.push_back({Eigen::Vector2d(0.3, y), Eigen::Vector2d(to_x, y), hit});
     return s;
   };
-  const auto hit_it = [&](RollingCostmap& map) {
-    for (int i = 0; i < 3; ++i) map.update(along(edge.y(), true, edge.x()), Pose{});
+  const auto hit_it = [&](RollingCostmap& map, int scans) {
+    for (int i = 0; i < scans; ++i) map.update(along(edge.y(), true, edge.x()), Pose{});
     ASSERT_EQ(map.state_at(edge), CellState::kOccupied);
   };
+  const int steady = CostmapParams{}.graze_min_hits;  // a surface seen steadily (a third of a second)
   // Grazing: rays 3.0 and 3.5 cm beside the edge, through the same cell, to a wall at 3 m.
   ObstacleScan grazing = along(0.042, false, 3.0);
   grazing.rays.push_back(along(0.047, false, 3.0).rays.front());
   RollingCostmap map({}, chair_footprint());
-  hit_it(map);
+  hit_it(map, steady);
   for (int i = 0; i < 30; ++i) map.update(grazing, Pose{});
   EXPECT_EQ(map.state_at(edge), CellState::kOccupied);
+  // A cell hit in a few scans only (stray returns, flying pixels) has no such protection.
+  RollingCostmap stray({}, chair_footprint());
+  hit_it(stray, 3);
+  for (int i = 0; i < 30; ++i) stray.update(grazing, Pose{});
+  EXPECT_EQ(stray.state_at(edge), CellState::kFree);
   // With graze_m = 0 (any ray through the cell clears it) they wipe it.
   CostmapParams any;
   any.graze_m = 0.0;
   RollingCostmap old(any, chair_footprint());
-  hit_it(old);
+  hit_it(old, steady);
   for (int i = 0; i < 30; ++i) old.update(grazing, Pose{});
   EXPECT_EQ(old.state_at(edge), CellState::kFree);
   // A ray through where it was hit (the leaf has gone) clears it.
