@@ -34,6 +34,18 @@ struct RenderedView {
   std::vector<std::uint8_t> material;     // worlds::Material + 1; 0 where nothing
   std::vector<std::uint8_t> cos_incidence;  // |cos| of the angle between ray and surface normal, 0..255
   std::vector<std::uint8_t> lit;          // 1 if the projector illuminates the point (after the projector pass)
+
+  // Sizes every buffer for a w x h view (contents unspecified: a backend writes every pixel).
+  void resize(int w, int h) {
+    width = w;
+    height = h;
+    const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    z_m.resize(n);
+    inv_z.resize(n);
+    material.resize(n);
+    cos_incidence.resize(n);
+    lit.resize(n);
+  }
 };
 
 enum class EglPlatform { kAuto, kDevice, kSurfaceless };

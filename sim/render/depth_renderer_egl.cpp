@@ -417,13 +417,7 @@ void EglBackend::render(const std::vector<DrawItem>& items, const RenderRequest&
     throw std::runtime_error("depth renderer: OpenGL error " + std::to_string(e) + " while rendering");
   }
 
-  out.width = w;
-  out.height = h;
-  out.z_m.resize(pixels);
-  out.inv_z.resize(pixels);
-  out.material.resize(pixels);
-  out.cos_incidence.resize(pixels);
-  out.lit.resize(pixels);
+  out.resize(w, h);
   const float fn2 = static_cast<float>(2.0 * f * n);
   const float fpn = static_cast<float>(f + n);
   const float fmn = static_cast<float>(f - n);

@@ -221,13 +221,7 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
   }
 
   const auto pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  out.width = w;
-  out.height = h;
-  out.z_m.resize(pixels);
-  out.inv_z.resize(pixels);
-  out.material.resize(pixels);
-  out.cos_incidence.resize(pixels);
-  out.lit.resize(pixels);
+  out.resize(w, h);
   // Local restrict pointers: the byte stores below could otherwise alias every member and input.
   const std::int32_t* __restrict tri = camera_.tri.data();
   const float* __restrict inv_z = camera_.inv_z.data();
