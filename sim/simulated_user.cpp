@@ -1,5 +1,7 @@
 #include "sim/simulated_user.h"
 
+#include "sim/top_down_view.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -21,6 +23,42 @@ bool SimulatedUser::someone_ahead(const Transform2<frame::World, frame::Vehicle>
     const Eigen::Vector2d q = T_vehicle_world * p;
     return q.x() > 0.0 && q.x() < p_.yield_ahead_m && std::abs(q.y()) < p_.yield_side_m;
   });
+}
+
+void SimulatedUser::set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint) {
+  obstacles_ = std::move(obstacles_world);
+  chair_footprint_ = chair_footprint;
+}
+
+int SimulatedUser::obstacle_ahead(const Transform2<frame::World, frame::Vehicle>& pose) const {
+  return obstacle_along(pose, pose.yaw_rad);
+}
+
+int SimulatedUser::obstacle_along(const Transform2<frame::World, frame::Vehicle>& pose, double yaw_rad) const {
+  if (obstacles_.empty() || chair_footprint_.empty()) return 0;
+  const Eigen::Vector2d heading(std::cos(yaw_rad), std::sin(yaw_rad));
+  const auto T_vehicle_world = pose.inverse();
+  for (double d = 0.15; d <= p_.avoid_ahead_m + 1e-9; d += 0.15) {
+    const Eigen::Vector2d at = pose.translation_m + d * heading;
+    const Polygon2 fp = footprint_at(chair_footprint_, at.x(), at.y(), yaw_rad);
+    for (const Polygon2& o : obstacles_) {
+      if (!fp.intersects(o)) continue;
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const auto& v : o.vertices()) c += v;
+      c /= static_cast<double>(o.vertices().size());
+      const double side = (T_vehicle_world * c).y();
+      if (std::abs(side) > 0.05) return side > 0.0 ? 1 : -1;
+      const Eigen::Vector2d to_aim = T_vehicle_world * Eigen::Vector2d(0.0, target_y_m_);
+      return to_aim.y() > 0.0 ? -1 : 1;  // dead ahead: pass it on the opening's side
+    }
+  }
+  return 0;
+}
+
+bool SimulatedUser::turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const {
+  if (obstacles_.empty() || chair_footprint_.empty()) return false;
+  const Polygon2 fp = footprint_at(chair_footprint_, pose.x(), pose.y(), pose.yaw_rad + dyaw);
+  return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Polygon2& o) { return fp.intersects(o); });
 }
 
 void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus,
@@ -85,7 +123,8 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         if (t - waiting_since_s_ > p_.give_up_s) gave_up_ = true;
         // Face the door while waiting: turn on the spot (no forward deflection).
         const double face = wrap_angle(std::atan2(to.y(), to.x()) - pose.yaw_rad);
-        if (std::abs(face) > 0.15 && !gave_up_) {
+        // ... unless that turn would swing the chair into something.
+        if (std::abs(face) > 0.15 && !gave_up_ && !turn_touches(pose, face > 0.0 ? 0.2 : -0.2)) {
           if (head_array) {
             want_left = face > 0.0;
             want_right = face < 0.0;
@@ -93,15 +132,30 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
             jx = std::clamp(-p_.turn_gain * face, -0.5, 0.5);
           }
         }
+      } else if (int side = obstacle_ahead(pose); side != 0) {
+        // Something in the way: slow right down and turn away from it, or the other way if that
+        // turn would swing the chair into something; if both would, stop.
+        const double away = side > 0 ? -0.2 : 0.2;  // yaw change of a turn away from it
+        if (turn_touches(pose, away)) side = turn_touches(pose, -away) ? 0 : -side;
+        if (head_array) {
+          want_left = side < 0;
+          want_right = side > 0;
+        } else if (side != 0) {
+          jx = side > 0 ? 0.5 : -0.5;
+          jy = 0.15;
+        }
       } else if (t >= hesitate_until_s_ && !someone_ahead(pose, pedestrians)) {
         if (uni(rng_) < user_.hesitation_probability * dt) hesitate_until_s_ = t + 0.3 + 0.7 * uni(rng_);
+        // The way it would like to turn is blocked (it has just turned away from something):
+        // straight on until that way is clear.
+        const bool hold = obstacle_along(pose, pose.yaw_rad + std::clamp(err, -0.5, 0.5)) != 0;
         if (head_array) {
-          want_left = err > 0.35;
-          want_right = err < -0.35;
+          want_left = !hold && err > 0.35;
+          want_right = !hold && err < -0.35;
           want_back = !want_left && !want_right;
         } else {
-          jx = std::clamp(-p_.turn_gain * err, -0.6, 0.6);
-          jy = std::abs(err) < 0.5 ? p_.cruise_joystick : 0.25;
+          jx = hold ? 0.0 : std::clamp(-p_.turn_gain * err, -0.6, 0.6);
+          jy = hold || std::abs(err) < 0.5 ? p_.cruise_joystick : 0.25;
         }
       }
     }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "stack/core/polygon.h"
 #include "stack/core/pose.h"
 #include "stack/core/rng.h"
 #include "stack/io/can_bus.h"
@@ -30,6 +31,10 @@ struct SimulatedUserParams {
   // while a pedestrian's centre is within this far ahead of the vehicle origin ...
   double yield_ahead_m{1.5};
   double yield_side_m{0.8};       // ... and this far either side of the chair's centreline
+  // Nor into furniture or a door leaf it can see: while the chair, driven on straight for up to
+  // this far, would touch one, the user slows and turns away from it (towards the opening if it
+  // stands dead ahead).
+  double avoid_ahead_m{0.6};
 };
 
 class SimulatedUser {
@@ -43,6 +48,10 @@ class SimulatedUser {
   void on_bus_tick(double t_s, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus,
                    const std::vector<Eigen::Vector2d>& pedestrians = {});
 
+  // What the user sees and steers round while driving (world footprints of furniture and door
+  // leaves), and the chair's footprint (vehicle frame). None set: the user steers round nothing.
+  void set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint);
+
   const bus::Display& display() const { return display_; }
   bool gave_up() const { return gave_up_; }
   bool overrode() const { return overrode_; }
@@ -53,6 +62,14 @@ class SimulatedUser {
  private:
   void send_input(bus::CanBus& bus, bus::InputId id, bool pressed);
   bool someone_ahead(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
+  // 0 if driving on straight is clear; else +1 / -1: the obstacle ahead is to the left / right.
+  int obstacle_ahead(const Transform2<frame::World, frame::Vehicle>& pose) const;
+  // The same along another heading (the one the user would like to take).
+  int obstacle_along(const Transform2<frame::World, frame::Vehicle>& pose, double yaw_rad) const;
+  // Whether the chair's footprint, turned on the spot by dyaw, touches an obstacle.
+  bool turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const;
+  std::vector<Polygon2> obstacles_;
+  Polygon2 chair_footprint_;
 
   worlds::UserParams user_;
   SimulatedUserParams p_;

@@ -138,6 +138,22 @@ TEST(ClosedLoop, TheUserLetsGoForSomeoneAhead) {
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
 }
 
+// paper_00510 of the 1,000-door run: the user, driving up to the door before pressing, drove
+// into the free end of a leaf swung towards the chair; hard_00018: into a table. A person steers
+// round what they see (checked with the look-ahead turned off).
+TEST(ClosedLoop, TheUserSteersRoundALeafAndATableItSees) {
+  for (const auto& [profile, index] : {std::pair{worlds::Profile::kPaper, 510}, std::pair{worlds::Profile::kHard, 18}}) {
+    const worlds::Scenario s = worlds::generate_scenario(profile, 1, index);
+    EpisodeParams careless = fast();
+    careless.user.avoid_ahead_m = 0.0;
+    const EpisodeResult hit = run_episode(s, chair(), careless);
+    EXPECT_EQ(hit.outcome, Outcome::kCollision) << s.name << " should be a real threat: " << hit.detail;
+    const EpisodeResult r = run_episode(s, chair(), fast());
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+  }
+}
+
 TEST(ClosedLoop, SameScenarioSameEpisode) {
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
   s.faults.can.drop_probability = 0.05;
