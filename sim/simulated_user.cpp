@@ -30,10 +30,6 @@ void SimulatedUser::set_obstacles(std::vector<Polygon2> obstacles_world, const P
   chair_footprint_ = chair_footprint;
 }
 
-int SimulatedUser::obstacle_ahead(const Transform2<frame::World, frame::Vehicle>& pose) const {
-  return obstacle_along(pose, pose.yaw_rad);
-}
-
 int SimulatedUser::obstacle_along(const Transform2<frame::World, frame::Vehicle>& pose, double yaw_rad) const {
   if (obstacles_.empty() || chair_footprint_.empty()) return 0;
   const Eigen::Vector2d heading(std::cos(yaw_rad), std::sin(yaw_rad));
@@ -132,7 +128,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
             jx = std::clamp(-p_.turn_gain * face, -0.5, 0.5);
           }
         }
-      } else if (int side = obstacle_ahead(pose); side != 0) {
+      } else if (int side = obstacle_along(pose, pose.yaw_rad); side != 0) {
         // Something in the way: slow right down and turn away from it, or the other way if that
         // turn would swing the chair into something; if both would, stop.
         const double away = side > 0 ? -0.2 : 0.2;  // yaw change of a turn away from it

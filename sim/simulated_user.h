@@ -62,9 +62,8 @@ class SimulatedUser {
  private:
   void send_input(bus::CanBus& bus, bus::InputId id, bool pressed);
   bool someone_ahead(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
-  // 0 if driving on straight is clear; else +1 / -1: the obstacle ahead is to the left / right.
-  int obstacle_ahead(const Transform2<frame::World, frame::Vehicle>& pose) const;
-  // The same along another heading (the one the user would like to take).
+  // 0 if driving on straight along yaw_rad is clear; else +1 / -1: the obstacle ahead is to the
+  // left / right of the chair.
   int obstacle_along(const Transform2<frame::World, frame::Vehicle>& pose, double yaw_rad) const;
   // Whether the chair's footprint, turned on the spot by dyaw, touches an obstacle.
   bool turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const;

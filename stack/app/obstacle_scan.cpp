@@ -74,7 +74,7 @@ void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanPara
       // jitter or a flying pixel past a surface that returns nothing, like a leaf's face at a
       // grazing angle) does not clear what stands in front of it.
       for (std::size_t b = count.size() - 1; b-- > 0;) {
-        if (any_count[b] + any_count[b + 1] < p.min_pixels || (any_count[b] == 0 && any_count[b + 1] == 0)) continue;
+        if (any_count[b] + any_count[b + 1] < p.min_pixels) continue;  // min_pixels >= 1: a bin holds one
         const std::size_t f = any_count[b + 1] > 0 ? b + 1 : b;
         ray.origin_m = origin_of(u, farthest_row_in[f]);
         ray.end_m = centre + Eigen::Vector2d(farthest_in[f], d.y_at(u, farthest_in[f]));

@@ -27,6 +27,7 @@ void DoorTracker::update(const Transform2<frame::Odom, frame::Vehicle>& T, const
   }
   const Eigen::Vector2d centre = T * door->centre_m;
   const double yaw = wrap_angle(door->yaw_rad + T.yaw_rad);
+  const auto start_track = [&] { track_ = TrackedDoor{next_id_++, centre, yaw, door->width_m, 1, 0, params_.min_hits <= 1}; };
   const bool same = track_ && (centre - track_->centre_odom_m).norm() < params_.gate_m &&
                     std::abs(wrap_angle(yaw - track_->yaw_odom_rad)) < params_.gate_yaw_rad;
   if (!same) {
@@ -35,7 +36,7 @@ void DoorTracker::update(const Transform2<frame::Odom, frame::Vehicle>& T, const
       if (++track_->misses > params_.max_misses) track_.reset();
       return;
     }
-    track_ = TrackedDoor{next_id_++, centre, yaw, door->width_m, 1, 0, params_.min_hits <= 1};
+    start_track();
     return;
   }
   TrackedDoor& t = *track_;
@@ -43,7 +44,7 @@ void DoorTracker::update(const Transform2<frame::Odom, frame::Vehicle>& T, const
     if (t.available) {
       t.misses = 0;  // the door is still there; this detection's pose is not trusted
     } else {
-      t = TrackedDoor{next_id_++, centre, yaw, door->width_m, 1, 0, params_.min_hits <= 1};
+      start_track();
     }
     return;
   }
