@@ -77,12 +77,14 @@ struct StructuredLightSensor::Tables {
   std::vector<float> redwood;           // 80 x 400
   std::vector<std::uint16_t> redwood_cell;  // per pixel: row_cell * 80 + col_cell
   std::vector<float> pattern;           // per pixel: synthetic pattern, unit RMS
-  // Smooth noise: per pixel the grid cell and four normalised bilinear weights.
+  // Smooth noise: a grid of standard normals per frame, interpolated bilinearly with weights
+  // normalised to unit variance. Both the weights and their norm separate into a column and a
+  // row factor, so per column the grid column and two weights, per row the grid row and two.
   int grid_w{0};
   int grid_h{0};
-  std::vector<std::uint32_t> grid_cell;
-  std::vector<float> grid_weight;  // 4 per pixel
-  std::vector<float> grid;         // per frame
+  std::vector<std::uint32_t> col_cell, row_cell;  // grid index of the top-left neighbour (row: times grid_w)
+  std::vector<float> col_weight, row_weight;      // 2 per column / row
+  std::vector<float> grid;                        // per frame
   std::vector<std::uint16_t> level_mm;  // quantised disparity level k (1/8 px) -> depth in mm
 };
 
@@ -235,20 +237,22 @@ StructuredLightSensor::StructuredLightSensor(const DepthIntrinsics& intr, const 
   t.grid_w = static_cast<int>(std::ceil(w / L)) + 2;
   t.grid_h = static_cast<int>(std::ceil(h / L)) + 2;
   t.grid.resize(static_cast<std::size_t>(t.grid_w) * static_cast<std::size_t>(t.grid_h));
-  t.grid_cell.resize(pixels);
-  t.grid_weight.resize(4 * pixels);
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const double gx = u / L, gy = v / L;
-      const int x0 = static_cast<int>(gx), y0 = static_cast<int>(gy);
-      const double fx = gx - x0, fy = gy - y0;
-      const double wts[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
-      const double norm = std::sqrt(wts[0] * wts[0] + wts[1] * wts[1] + wts[2] * wts[2] + wts[3] * wts[3]);
-      const auto i = static_cast<std::size_t>(v * w + u);
-      t.grid_cell[i] = static_cast<std::uint32_t>(y0 * t.grid_w + x0);
-      for (int k = 0; k < 4; ++k) t.grid_weight[4 * i + static_cast<std::size_t>(k)] = static_cast<float>(wts[k] / norm);
+  // |(1-f, f)| per axis: the four weights' norm is the product of the two.
+  const auto axis = [&](int n, int stride, std::vector<std::uint32_t>& cell, std::vector<float>& weight) {
+    cell.resize(static_cast<std::size_t>(n));
+    weight.resize(2 * static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const double g = k / L;
+      const int k0 = static_cast<int>(g);
+      const double f = g - k0;
+      const double norm = std::sqrt((1 - f) * (1 - f) + f * f);
+      cell[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(k0 * stride);
+      weight[2 * static_cast<std::size_t>(k)] = static_cast<float>((1 - f) / norm);
+      weight[2 * static_cast<std::size_t>(k) + 1] = static_cast<float>(f / norm);
     }
-  }
+  };
+  axis(w, 1, t.col_cell, t.col_weight);
+  axis(h, t.grid_w, t.row_cell, t.row_weight);
 }
 
 StructuredLightSensor::~StructuredLightSensor() = default;
@@ -320,8 +324,15 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   const double synthetic_gain = p.distortion_scale * p.synthetic_amplitude_per_m;
   const double cos_start = std::cos(p.grazing_start_deg * std::numbers::pi / 180.0);
   const double cos_full = std::cos(p.grazing_full_deg * std::numbers::pi / 180.0);
+  const double inv_grazing = 1.0 / (cos_start - cos_full);
+  const double far_per_m = ds * p.far_dropout / (p.max_range_m - p.nominal_range_m);
+  const double keep_base = 1.0 - p.base_dropout * ds;
+  const auto gw = static_cast<std::uint32_t>(t.grid_w);
 
   for (int v = 0; v < h; ++v) {
+    const std::uint32_t row_cell = smooth ? t.row_cell[static_cast<std::size_t>(v)] : 0u;
+    const float rw0 = smooth ? t.row_weight[2 * static_cast<std::size_t>(v)] : 0.0f;
+    const float rw1 = smooth ? t.row_weight[2 * static_cast<std::size_t>(v) + 1] : 0.0f;
     for (int u = 0; u < w; ++u) {
       const auto i = static_cast<std::size_t>(v * w + u);
       double z = view.z_m[i];
@@ -365,17 +376,15 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
       if (mat == kGlassCode) continue;  // glass drawn: the pattern does not come back
       if (p.range && (z < p.min_range_m || z > p.max_range_m)) continue;
       // Dropout: one draw against the combined probability.
-      double keep = 1.0 - p.base_dropout * ds;
-      if (p.range && z > p.nominal_range_m) {
-        keep *= 1.0 - ds * p.far_dropout * (z - p.nominal_range_m) / (p.max_range_m - p.nominal_range_m);
-      }
-      const double c = view.cos_incidence[i] / 255.0;
+      double keep = keep_base;
+      if (p.range && z > p.nominal_range_m) keep *= 1.0 - far_per_m * (z - p.nominal_range_m);
+      const double c = view.cos_incidence[i] * (1.0 / 255.0);
       if (p.materials) {
         if (mat == kDarkCode) keep *= 1.0 - ds * p.dark_dropout * std::min(1.0, 0.5 + 0.5 * z);
         if (mat == kSpecularCode && c < 0.95) keep *= 1.0 - ds * p.specular_dropout;
       }
       if (p.grazing && c < cos_start) {
-        keep *= c <= cos_full ? 0.0 : (c - cos_full) / (cos_start - cos_full);
+        keep *= c <= cos_full ? 0.0 : (c - cos_full) * inv_grazing;
       }
       if (unit(hsh) >= keep) continue;
       // Irregular distortion (the depth this unit believes is z / m), then
@@ -396,10 +405,10 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
       if (p.noise) {
         double n = gaussian(mix64(hsh ^ 0x2545F4914F6CDD1DULL));
         if (smooth) {
-          const std::uint32_t c0 = t.grid_cell[i];
-          const float* wt = &t.grid_weight[4 * i];
-          const double field = wt[0] * t.grid[c0] + wt[1] * t.grid[c0 + 1] + wt[2] * t.grid[c0 + static_cast<std::uint32_t>(t.grid_w)] +
-                               wt[3] * t.grid[c0 + static_cast<std::uint32_t>(t.grid_w) + 1];
+          const auto uu = static_cast<std::size_t>(u);
+          const float* g = &t.grid[row_cell + t.col_cell[uu]];
+          const float cw0 = t.col_weight[2 * uu], cw1 = t.col_weight[2 * uu + 1];
+          const double field = rw0 * (cw0 * g[0] + cw1 * g[1]) + rw1 * (cw0 * g[gw] + cw1 * g[gw + 1]);
           n = a_white * n + a_smooth * field;
         }
         d += sigma_g * n;

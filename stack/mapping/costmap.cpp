@@ -21,6 +21,7 @@ void load(ParamReader& r, CostmapParams& p) {
   r.field("miss_weight", p.miss_weight);
   r.field("graze_m", p.graze_m);
   r.field("graze_min_hits", p.graze_min_hits);
+  r.field("blind_m", p.blind_m);
   r.field("max_log_odds", p.max_log_odds);
   r.field("min_log_odds", p.min_log_odds);
   r.field("occupied_log_odds", p.occupied_log_odds);
@@ -32,6 +33,7 @@ void load(ParamReader& r, CostmapParams& p) {
   r.ensure(p.hit_weight > 0 && p.miss_weight >= 0, "hit_weight", "hit_weight > 0, miss_weight >= 0");
   r.ensure(p.graze_m >= 0.0 && p.graze_min_hits >= 1 && p.graze_min_hits <= 255, "graze_m",
            "graze_m >= 0, graze_min_hits in 1..255");
+  r.ensure(p.blind_m >= 0.0 && p.blind_m < p.max_range_m, "blind_m", "must be in [0, max_range_m)");
   r.ensure(p.min_log_odds < 0 && p.max_log_odds > 0 && p.max_log_odds <= 100 && p.min_log_odds >= -100,
            "max_log_odds", "need -100 <= min_log_odds < 0 < max_log_odds <= 100");
   r.ensure(p.occupied_log_odds > 0 && p.occupied_log_odds <= p.max_log_odds, "occupied_log_odds",
@@ -151,6 +153,7 @@ void RollingCostmap::trace(const RayEnd& ray) {
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int stx = x0 < x1 ? 1 : -1, sty = y0 < y1 ? 1 : -1;
   const float graze = static_cast<float>(params_.graze_m / params_.resolution_m);  // in cells
+  const float blind = static_cast<float>(params_.blind_m / params_.resolution_m);
   const Eigen::Vector2f dir = ray.to - ray.from;
   const float len2 = dir.squaredNorm();
   int err = dx + dy;
@@ -161,12 +164,15 @@ void RollingCostmap::trace(const RayEnd& ray) {
       const auto i = static_cast<std::size_t>(index(x, y));
       seen_[i] = 1;
       bool clears = hit_stamp_[i] != scan_;
-      if (clears && graze > 0.0f && hits_[i] >= params_.graze_min_hits && log_odds_[i] >= params_.occupied_log_odds &&
-          len2 > 0.0f) {
-        // The hit's distance from the ray (a segment, in cells).
+      if (clears && hits_[i] >= params_.graze_min_hits && log_odds_[i] >= params_.occupied_log_odds) {
         const Eigen::Vector2f p = Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) + hit_at_[i];
-        const float s = std::clamp((p - ray.from).dot(dir) / len2, 0.0f, 1.0f);
-        clears = (ray.from + s * dir - p).norm() <= graze;
+        if ((p - ray.from).squaredNorm() < blind * blind) {
+          clears = false;  // in the sensor's blind zone
+        } else if (graze > 0.0f && len2 > 0.0f) {
+          // The hit's distance from the ray (a segment, in cells).
+          const float s = std::clamp((p - ray.from).dot(dir) / len2, 0.0f, 1.0f);
+          clears = (ray.from + s * dir - p).norm() <= graze;
+        }
       }
       if (clears) {
         log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] - params_.miss_weight, params_.min_log_odds, params_.max_log_odds));

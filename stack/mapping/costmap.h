@@ -41,6 +41,12 @@ struct CostmapParams {
   // touching it. graze_m = 0: any ray through a cell clears it.
   double graze_m{0.02};
   int graze_min_hits{10};
+  // ... and never by a ray nearer its sensor than blind_m. A depth sensor returns nothing
+  // nearer than its minimum range (0.35 m for a Carmine 1.09), so it cannot see whether such a
+  // surface is still there, and its rays passing a few millimetres beside it (a door leaf's end
+  // or face, seen edge-on as the chair swings past) are within the error of their own geometry.
+  // 0: no blind zone.
+  double blind_m{0.35};
 };
 void load(ParamReader& r, CostmapParams& p);
 

@@ -29,6 +29,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.field("lookahead_m", p.lookahead_m);
   r.field("lookahead_per_offset", p.lookahead_per_offset);
   r.field("c_max", p.c_max);
+  r.field("escape_gain_m", p.escape_gain_m);
   r.ensure(p.v_min_mps >= 0.0 && p.v_max_mps >= p.v_min_mps, "v_max_mps", "need 0 <= v_min_mps <= v_max_mps");
   r.ensure(p.w_max_rps >= 0.0, "w_max_rps", "must not be negative");
   r.ensure(p.acc_mps2 > 0.0 && p.acc_rps2 > 0.0 && p.period_s > 0.0, "acc_mps2", "acc_mps2, acc_rps2 and period_s must be positive");
@@ -37,6 +38,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.ensure(p.horizon_s > 0.0 && p.step_s > 0.0 && p.step_s <= p.horizon_s, "step_s", "need 0 < step_s <= horizon_s");
   r.ensure(p.lookahead_m > 0.0, "lookahead_m", "must be positive");
   r.ensure(p.goal_margin_m >= 0.0, "goal_margin_m", "must not be negative");
+  r.ensure(p.escape_gain_m >= 0.0, "escape_gain_m", "must not be negative");
   r.ensure(p.check_spacing_m > 0.0 && p.check_angle_rad > 0.0, "check_spacing_m", "check_spacing_m and check_angle_rad must be positive");
 }
 
@@ -65,6 +67,11 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
     const double n = std::max(std::abs(v) * horizon / p.check_spacing_m, std::abs(w) * horizon / p.check_angle_rad);
     return std::clamp(static_cast<int>(std::ceil(n)), 1, max_steps);
   };
+
+  // Standing within the margin already: only trajectories that ease out of it (escape_gain_m).
+  const double clearance_now = costmap.footprint_clearance_m(pose);
+  // (Not where it touches: clearance 0 cannot tell touching from overlapping.)
+  const bool escaping = p.escape_gain_m > 0.0 && clearance_now > 0.0 && clearance_now <= costmap.params().margin_m;
 
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
@@ -106,7 +113,26 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       }
       double c_obst = 0.0;
       bool discarded = false, pruned = false;
-      for (int k = 0; k < steps; ++k) {
+      if (escaping) {
+        c_obst = p.c_max;
+        if (total(c_obst) >= best.cost) {
+          ++best.pruned;
+          continue;
+        }
+        // Checked every centimetre of travel and every 0.01 rad of turn: this close to an
+        // obstacle, the 5 cm / 0.08 rad spacing of the ordinary checks could step over a cell.
+        const int fine = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(v) * horizon / 0.01, std::abs(w) * horizon / 0.01))));
+        Transform2<frame::Odom, frame::Vehicle> f = pose;
+        const double fdt = horizon / fine;
+        for (int k = 0; k < fine && !discarded; ++k) {
+          const double mid = f.yaw_rad + 0.5 * w * fdt;
+          f.translation_m += v * fdt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+          f.yaw_rad = wrap_angle(f.yaw_rad + w * fdt);
+          const double d = costmap.footprint_clearance_m(f);
+          discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m);
+        }
+      }
+      for (int k = 0; k < steps && !escaping; ++k) {
         c_obst = std::max(c_obst, costmap.footprint_cost(poses[static_cast<std::size_t>(k)]));
         if (c_obst > p.c_max) {
           discarded = true;

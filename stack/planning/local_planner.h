@@ -37,6 +37,12 @@ struct LocalPlannerParams {
   double lookahead_m{0.8};      // the carrot: at least this far down the centreline past the end point's projection
   double lookahead_per_offset{2.0};  // ... and at least this many times the end point's distance off the centreline
   double c_max{0.99};           // trajectories with C_obst above this are discarded (1 = footprint overlaps)
+  // Where the chair already stands within the costmap's margin of an obstacle (a surface it
+  // remembers beside it, or the cells' quantisation), every trajectory starts lethal. Then those
+  // that never come nearer anything than the chair is now and end at least escape_gain_m farther
+  // from it are admissible (C_obst = c_max): the chair eases out of the corner it is in instead
+  // of stopping for good. 0 turns this off.
+  double escape_gain_m{0.01};
 };
 void load(ParamReader& r, LocalPlannerParams& p);
 

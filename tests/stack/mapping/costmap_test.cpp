@@ -100,6 +100,41 @@ TEST(Costmap, ARayGrazingAThinObstacleLeavesItARayThroughItClearsIt) {
   EXPECT_EQ(map.state_at(edge), CellState::kFree);
 }
 
+// paper_00015 at full resolution: swinging past a leaf swung towards it, the chair's sensor came
+// within 0.22 m of the leaf's end (nearer than a Carmine's 0.35 m minimum range, so the end
+// returns nothing) and a ray along the leaf's face, 2 mm off it by its own geometry, wiped the
+// end: the wheel met it 1.2 s later. A steadily seen cell in a sensor's blind zone is kept.
+TEST(Costmap, ASteadySurfaceInTheSensorsBlindZoneIsNotWipedByItsRays) {
+  const Eigen::Vector2d end(1.012, 0.012);  // in the cell x 1.00 .. 1.05, y 0.00 .. 0.05
+  const auto ray = [](double from_x, double y, bool hit, double to_x) {
+    ObstacleScan s;
+    s.rays.push_back({Eigen::Vector2d(from_x, y), Eigen::Vector2d(to_x, y), hit});
+    return s;
+  };
+  const int steady = CostmapParams{}.graze_min_hits;
+  const auto seen_then_passed = [&](const CostmapParams& p, double sensor_x) {
+    RollingCostmap map(p, chair_footprint());
+    for (int i = 0; i < steady; ++i) map.update(ray(0.2, end.y(), true, end.x()), Pose{});
+    EXPECT_EQ(map.state_at(end), CellState::kOccupied);
+    // Rays through the very point it was hit (within graze_m), to a wall at 3 m.
+    for (int i = 0; i < 30; ++i) map.update(ray(sensor_x, 0.013, false, 3.0), Pose{});
+    return map.state_at(end);
+  };
+  CostmapParams p;
+  ASSERT_GT(p.blind_m, 0.25);
+  EXPECT_EQ(seen_then_passed(p, 1.012 - 0.25), CellState::kOccupied);  // 0.25 m from the sensor: blind
+  EXPECT_EQ(seen_then_passed(p, 1.012 - p.blind_m - 0.1), CellState::kFree);  // beyond the blind zone
+  CostmapParams seeing = p;
+  seeing.blind_m = 0.0;
+  EXPECT_EQ(seen_then_passed(seeing, 1.012 - 0.25), CellState::kFree);
+  // A few stray returns in the blind zone are not kept: they clear as before.
+  RollingCostmap stray(p, chair_footprint());
+  for (int i = 0; i < 3; ++i) stray.update(ray(0.2, end.y(), true, end.x()), Pose{});
+  ASSERT_EQ(stray.state_at(end), CellState::kOccupied);
+  for (int i = 0; i < 30; ++i) stray.update(ray(1.012 - 0.25, 0.013, false, 3.0), Pose{});
+  EXPECT_EQ(stray.state_at(end), CellState::kFree);
+}
+
 TEST(Costmap, WhatTheChairDroveOntoIsForgottenWhatIsBesideItIsNot) {
   // Someone seen 0.62 m ahead (then in the near blind zone, so no ray clears them) and a wall
   // 0.1 m beside the chair's side. The chair moves 0.6 m forward: the cells it now stands on

@@ -112,6 +112,49 @@ TEST(LocalPlanner, StopsWhenTheOpeningIsBlocked) {
   EXPECT_FALSE(o.collided);
 }
 
+// hard_00017 and paper_00015: the chair stopped beside a surface it remembers (a table, a leaf's
+// end) within the costmap's 3 cm margin, where every trajectory starts lethal. It eases out of it,
+// never nearer to it than it stands, and goes on; with escape_gain_m = 0 it stops for good.
+TEST(LocalPlanner, EasesOutOfTheMarginItStandsInWithoutComingNearer) {
+  RollingCostmap map({}, chair_footprint());
+  Wall wall;
+  wall.parts.push_back(Polygon2::rectangle({-2.3, -0.40}, {-2.1, -0.355}));  // beside the chair's right rear
+  wall.draw(map);
+  const Pose start(-2.0, 0.0, 0.0);
+  const double now = map.footprint_clearance_m(start);
+  ASSERT_GT(now, 0.0);
+  ASSERT_LE(now, map.params().margin_m);
+  ASSERT_TRUE(map.footprint_collides(start));
+
+  const DoorPath path = make_door_path({0.0, 0.0}, 0.0, 0.82, start.translation_m, {});
+  const PlanResult first = LocalPlanner{}.plan(map, path, start, {});
+  ASSERT_TRUE(first.valid);
+  for (const Pose& q : first.trajectory) EXPECT_GE(map.footprint_clearance_m(q), now) << "at x " << q.x() << " y " << q.y();
+  EXPECT_GT(map.footprint_clearance_m(first.trajectory.back()), now);
+
+  const Outcome o = drive(start, map, wall, LocalPlanner{});
+  EXPECT_TRUE(o.reached) << (o.stuck ? "no admissible trajectory" : "timed out");
+  EXPECT_FALSE(o.collided);
+
+  LocalPlannerParams off;
+  off.escape_gain_m = 0.0;
+  EXPECT_FALSE(LocalPlanner{off}.plan(map, path, start, {}).valid);
+  EXPECT_TRUE(drive(start, map, wall, LocalPlanner{off}).stuck);
+}
+
+// Escaping never admits a way on past something in front: boxed in ahead, it stops.
+TEST(LocalPlanner, DoesNotEscapeIntoWhatStandsAhead) {
+  RollingCostmap map({}, chair_footprint());
+  Wall wall;
+  wall.parts.push_back(Polygon2::rectangle({-2.3, -0.40}, {-2.1, -0.355}));
+  wall.parts.push_back(Polygon2::rectangle({-1.48, -1.0}, {-1.4, 1.0}));  // 2.5 cm past the chair's front, all across
+  wall.draw(map);
+  const Pose start(-2.0, 0.0, 0.0);
+  ASSERT_TRUE(map.footprint_collides(start));
+  const DoorPath path = make_door_path({0.0, 0.0}, 0.0, 0.82, start.translation_m, {});
+  EXPECT_FALSE(LocalPlanner{}.plan(map, path, start, {}).valid);
+}
+
 TEST(LocalPlanner, ArrivesWhenAWallStandsJustPastTheGoal) {
   // A corridor beyond the door: its far wall 15 cm in front of the chair once it stands at the goal
   // (0.99 m past the sill). With v >= 0.1 m/s a full 2 s horizon always reaches the wall; trajectories
