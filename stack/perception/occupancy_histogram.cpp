@@ -16,10 +16,12 @@ void load(ParamReader& r, DoorLineParams& p) {
   r.field("tolerance_k", p.tolerance_k);
   r.field("min_inliers", p.min_inliers);
   r.field("min_run_m", p.min_run_m);
+  r.field("max_angle_rad", p.max_angle_rad);
   r.ensure(p.min_inliers >= 2, "min_inliers", "must be at least 2");
   r.ensure(p.tolerance_m > 0.0, "tolerance_m", "must be positive");
   r.ensure(p.tolerance_k >= 0.0, "tolerance_k", "must not be negative");
   r.ensure(p.run_m > 0.0 && p.min_run_m >= 0.0, "run_m", "run_m must be positive, min_run_m not negative");
+  r.ensure(p.max_angle_rad > 0.0 && p.max_angle_rad < 1.5, "max_angle_rad", "must be in (0, 1.5)");
 }
 
 void load(ParamReader& r, HistogramParams& p) {
@@ -145,6 +147,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     }
   }
   if (static_cast<int>(pts.size()) < p.min_inliers) return false;
+  const double min_cos = std::cos(p.max_angle_rad);
   const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.tolerance_m + p.tolerance_k * xy.x(); };
   // A line's support: on each side, the inliers of its longest run along the boundaries (two
   // outliers in a row end a run), if that run is at least min_run_m long. A wall is such a
@@ -196,7 +199,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     const Eigen::Vector2d along = b - a;
     if (along.norm() < 0.2) continue;
     const Eigen::Vector2d normal = Eigen::Vector2d(-along.y(), along.x()).normalized();
-    if (std::abs(normal.x()) < 0.5) continue;  // a leaf or a side wall seen along its length is no door line
+    if (std::abs(normal.x()) < min_cos) continue;  // a leaf or a side wall seen along its length is no door line
     const int score = support(a, normal, nullptr);
     if (score > best) {
       best = score;
@@ -230,7 +233,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     normal = Eigen::Vector2d(-along.y(), along.x());
     if (normal.x() < 0.0) normal = -normal;
   }
-  if (normal.x() < 0.5) return false;  // more than 60 deg from facing the chair: a side wall, not the door's
+  if (normal.x() < min_cos) return false;  // too far from facing the chair: a side wall or a leaf, not the door's
   // Each side's jamb: its first inlier from the opening outward, or its edge column's boundary on the line.
   Eigen::Vector2d jamb[2];
   int column[2] = {g.left_column, g.right_column};

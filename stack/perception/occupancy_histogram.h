@@ -24,6 +24,9 @@ struct DoorLineParams {
   double tolerance_k{0.01};    // ... plus this fraction of its depth
   int min_inliers{12};         // fewer: the gap keeps its jambs from the columns beside it
   double min_run_m{0.15};      // a side supports the line with a run of inliers at least this long
+  // A door line faces the chair within this angle (VALIDATE-DOORS takes doors within 45 deg): a
+  // leaf swung towards the chair beside the opening, seen from the side at 58 deg, is no door line.
+  double max_angle_rad{0.873};  // 50 deg
 };
 void load(ParamReader& r, DoorLineParams& p);
 
@@ -98,7 +101,7 @@ void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>&
 // walking away from the opening (past a reveal seen at an angle, or a leaf
 // swung either way at its hinge), projected onto it; a side with none keeps its
 // edge column, its boundary projected onto the line. A gap with too
-// few boundaries on one line, or a line more than 60 deg from facing the chair,
+// few boundaries on one line, or a line more than max_angle_rad (50 deg) from facing the chair,
 // is left as it is. True if both jambs end on the line (each side had a boundary
 // on it). Shared by both detectors.
 bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const DoorLineParams& params);

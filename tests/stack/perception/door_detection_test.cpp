@@ -170,6 +170,25 @@ TEST(DoorDetection, AnOpeningWithADepthStepOnOneSideOnly) {
   }
 }
 
+TEST(DoorDetection, ALeafBesideTheOpeningSeenFromTheSideIsNoDoorLine) {
+  // paper_00251 of the 1,000-door run (seed 1), where its user waited, 1.5 m out and 26 deg off
+  // the door normal: the leaf swung towards the chair at the right jamb shows a long face beside
+  // the opening, 58 deg from facing the chair. The door-line fit took it for the wall (it has more
+  // boundaries than the wall beside the left jamb) and put both jambs on it: "narrow 0.02 m", so
+  // the door was never offered. A door line now faces the chair within 50 deg.
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 251);
+  s.chair.x_m = -1.5275;
+  s.chair.y_m = 0.60744;
+  s.chair.yaw_deg = -26.4;
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05);
+  EXPECT_NEAR(centre.x(), 0.0, 0.05);
+}
+
 TEST(DoorDetection, ALeafSwungTowardsTheChairAtAGrazingAngleNarrowsTheOpening) {
   // paper_00051 of seed 12 from its start pose (2.6 m out, 12 deg off): the leaf, swung towards
   // the chair at the right jamb, is seen at so grazing an angle that no column sees enough of it
