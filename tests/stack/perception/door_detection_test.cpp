@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
@@ -55,6 +56,17 @@ Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::u
   seen.door = nearest_door(seen.candidates);
   seen.T_world_vehicle = T.planar();
   return seen;
+}
+
+// The door found from the scenario's start pose, at the clear opening's width and centre (5 cm).
+void expect_clear_opening(const worlds::Scenario& s, const std::string& label) {
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s);
+  ASSERT_TRUE(seen.door.has_value()) << label << ":" << why(seen);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05) << label;
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05) << label;
+  EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
 }
 
 worlds::Scenario doorway(double width_m, double x, double y, double yaw_deg) {
@@ -160,13 +172,7 @@ TEST(DoorDetection, AnOpeningWithADepthStepOnOneSideOnly) {
   // seen at an angle. find_gaps missed them until it also walked across from the stepped jamb.
   for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{11, 86}, std::pair<std::uint64_t, int>{12, 82}}) {
     const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, seed, index);
-    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-    const Seen seen = look(s);
-    ASSERT_TRUE(seen.door.has_value()) << s.name << " of seed " << seed << ":" << why(seen);
-    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05) << s.name;
-    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05) << s.name;
-    EXPECT_NEAR(centre.x(), 0.0, 0.05) << s.name;
+    expect_clear_opening(s, s.name + " of seed " + std::to_string(seed));
   }
 }
 
@@ -180,13 +186,7 @@ TEST(DoorDetection, ALeafBesideTheOpeningSeenFromTheSideIsNoDoorLine) {
   s.chair.x_m = -1.5275;
   s.chair.y_m = 0.60744;
   s.chair.yaw_deg = -26.4;
-  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-  const Seen seen = look(s);
-  ASSERT_TRUE(seen.door.has_value()) << why(seen);
-  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05);
-  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05);
-  EXPECT_NEAR(centre.x(), 0.0, 0.05);
+  expect_clear_opening(s, s.name);
 }
 
 TEST(DoorDetection, ALeafSwungTowardsTheChairAtAGrazingAngleNarrowsTheOpening) {
@@ -194,13 +194,7 @@ TEST(DoorDetection, ALeafSwungTowardsTheChairAtAGrazingAngleNarrowsTheOpening) {
   // the chair at the right jamb, is seen at so grazing an angle that no column sees enough of it
   // to make a boundary, so the gap runs past it; the ray trace is blocked beside the right jamb
   // only, and the door is validated again between the blocked edges, at its clear width.
-  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 12, 51);
-  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-  const Seen seen = look(s);
-  ASSERT_TRUE(seen.door.has_value()) << why(seen);
-  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05);
-  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05);
+  expect_clear_opening(worlds::generate_scenario(worlds::Profile::kPaper, 12, 51), "paper_00051 of seed 12");
 }
 
 TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
