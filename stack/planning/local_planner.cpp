@@ -47,6 +47,13 @@ namespace {
 // Samples n values evenly over [lo, hi] (one value: the middle).
 double sample(double lo, double hi, int i, int n) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); }
 
+// Moves q along the exact constant-(v, w) arc for dt.
+void advance(Transform2<frame::Odom, frame::Vehicle>& q, double v, double w, double dt) {
+  const double mid = q.yaw_rad + 0.5 * w * dt;
+  q.translation_m += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+  q.yaw_rad = wrap_angle(q.yaw_rad + w * dt);
+}
+
 }  // namespace
 
 PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& path,
@@ -89,10 +96,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       const int steps = steps_for(v, w, horizon);
       const double dt = horizon / steps;
       for (int k = 0; k < steps; ++k) {
-        // Exact constant-(v, w) arc over one step.
-        const double mid = q.yaw_rad + 0.5 * w * dt;
-        q.translation_m += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
-        q.yaw_rad = wrap_angle(q.yaw_rad + w * dt);
+        advance(q, v, w, dt);
         poses[static_cast<std::size_t>(k)] = q;
       }
       const Eigen::Vector2d e = q.translation_m;
@@ -125,22 +129,21 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
         Transform2<frame::Odom, frame::Vehicle> f = pose;
         const double fdt = horizon / fine;
         for (int k = 0; k < fine && !discarded; ++k) {
-          const double mid = f.yaw_rad + 0.5 * w * fdt;
-          f.translation_m += v * fdt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
-          f.yaw_rad = wrap_angle(f.yaw_rad + w * fdt);
+          advance(f, v, w, fdt);
           const double d = costmap.footprint_clearance_m(f);
           discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m);
         }
-      }
-      for (int k = 0; k < steps && !escaping; ++k) {
-        c_obst = std::max(c_obst, costmap.footprint_cost(poses[static_cast<std::size_t>(k)]));
-        if (c_obst > p.c_max) {
-          discarded = true;
-          break;
-        }
-        if (total(c_obst) >= best.cost) {
-          pruned = true;
-          break;
+      } else {
+        for (int k = 0; k < steps; ++k) {
+          c_obst = std::max(c_obst, costmap.footprint_cost(poses[static_cast<std::size_t>(k)]));
+          if (c_obst > p.c_max) {
+            discarded = true;
+            break;
+          }
+          if (total(c_obst) >= best.cost) {
+            pruned = true;
+            break;
+          }
         }
       }
       if (discarded) {
@@ -166,9 +169,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   best.trajectory.reserve(static_cast<std::size_t>(max_steps) + 1);
   best.trajectory.push_back(q);
   for (int k = 0; k < max_steps; ++k) {
-    const double mid = q.yaw_rad + 0.5 * best_cmd.w_rps * p.step_s;
-    q.translation_m += best_cmd.v_mps * p.step_s * Eigen::Vector2d(std::cos(mid), std::sin(mid));
-    q.yaw_rad = wrap_angle(q.yaw_rad + best_cmd.w_rps * p.step_s);
+    advance(q, best_cmd.v_mps, best_cmd.w_rps, p.step_s);
     best.trajectory.push_back(q);
   }
   return best;
