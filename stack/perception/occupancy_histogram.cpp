@@ -17,11 +17,13 @@ void load(ParamReader& r, DoorLineParams& p) {
   r.field("min_inliers", p.min_inliers);
   r.field("min_run_m", p.min_run_m);
   r.field("max_angle_rad", p.max_angle_rad);
+  r.field("max_run_angle_rad", p.max_run_angle_rad);
   r.ensure(p.min_inliers >= 2, "min_inliers", "must be at least 2");
   r.ensure(p.tolerance_m > 0.0, "tolerance_m", "must be positive");
   r.ensure(p.tolerance_k >= 0.0, "tolerance_k", "must not be negative");
   r.ensure(p.run_m > 0.0 && p.min_run_m >= 0.0, "run_m", "run_m must be positive, min_run_m not negative");
   r.ensure(p.max_angle_rad > 0.0 && p.max_angle_rad < 1.5, "max_angle_rad", "must be in (0, 1.5)");
+  r.ensure(p.max_run_angle_rad > 0.0 && p.max_run_angle_rad <= 1.5708, "max_run_angle_rad", "must be in (0, pi/2]");
 }
 
 void load(ParamReader& r, HistogramParams& p) {
@@ -148,12 +150,15 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   }
   if (static_cast<int>(pts.size()) < p.min_inliers) return false;
   const double min_cos = std::cos(p.max_angle_rad);
+  const double max_sin = std::sin(p.max_run_angle_rad);
   const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.tolerance_m + p.tolerance_k * xy.x(); };
   // A line's support: on each side, the inliers of its longest run along the boundaries (two
-  // outliers in a row end a run), if that run is at least min_run_m long. A wall is such a
-  // run; a line that merely crosses a leaf or clutter picks up a few centimetres of it. `member`
+  // outliers in a row end a run), if that run is at least min_run_m long and runs along the line
+  // (within max_run_angle_rad). A wall is such a run; a line that merely crosses a leaf, clutter or
+  // a wall at an angle picks up a band-width's worth of it, running across the line. `member`
   // (optional) marks the supporting points.
-  const auto support = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& normal, std::vector<char>* member) {
+  const auto support = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& normal, std::vector<char>* member,
+                           int* per_side = nullptr) {
     int total = 0;
     for (int side = 0; side < 2; ++side) {
       std::size_t run_begin = 0, best_begin = 0, best_end = 0;
@@ -165,7 +170,8 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
           if (run == 0) run_begin = i;
           ++run;
           misses = 0;
-          if (run > best_run && (s.xy - pts[run_begin].xy).norm() >= p.min_run_m) {
+          const Eigen::Vector2d chord = s.xy - pts[run_begin].xy;
+          if (run > best_run && chord.norm() >= p.min_run_m && std::abs(chord.dot(normal)) <= max_sin * chord.norm()) {
             best_run = run;
             best_begin = run_begin;
             best_end = i + 1;
@@ -176,6 +182,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
         }
       }
       total += best_run;
+      if (per_side) per_side[side] = best_run;
       if (member) {
         for (std::size_t i = best_begin; i < best_end; ++i) {
           (*member)[i] = std::abs((pts[i].xy - a).dot(normal)) < tolerance(pts[i].xy) ? 1 : 0;
@@ -186,13 +193,14 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   };
   // RANSAC over a fixed, spread set of pairs (deterministic: the same frame gives the same line).
   const std::size_t m = pts.size();
-  int best = 0;
-  Eigen::Vector2d best_a = Eigen::Vector2d::Zero(), best_normal = Eigen::Vector2d::UnitX();
   std::uint32_t state = 0x9e3779b9u;
   const auto next = [&] {
     state = state * 1664525u + 1013904223u;
     return static_cast<std::size_t>(state >> 8) % m;
   };
+  // The best line of each kind: supported on both sides [2], on the left only [0], the right only [1].
+  int kind_best[3] = {0, 0, 0};
+  Eigen::Vector2d kind_a[3], kind_normal[3];
   for (int trial = 0; trial < 64; ++trial) {
     const Eigen::Vector2d& a = pts[next()].xy;
     const Eigen::Vector2d& b = pts[next()].xy;
@@ -200,16 +208,32 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     if (along.norm() < 0.2) continue;
     const Eigen::Vector2d normal = Eigen::Vector2d(-along.y(), along.x()).normalized();
     if (std::abs(normal.x()) < min_cos) continue;  // a leaf or a side wall seen along its length is no door line
-    const int score = support(a, normal, nullptr);
-    if (score > best) {
-      best = score;
-      best_a = a;
-      best_normal = normal;
+    int per_side[2];
+    const int score = support(a, normal, nullptr, per_side);
+    const int kind = per_side[0] > 0 && per_side[1] > 0 ? 2 : per_side[0] > 0 ? 0 : 1;
+    if (score > kind_best[kind]) {
+      kind_best[kind] = score;
+      kind_a[kind] = a;
+      kind_normal[kind] = normal;
     }
   }
-  if (best < p.min_inliers) return false;
+  // A line the wall beside both jambs lies on is the door line. Failing one, each side's best: the
+  // one the other side's edge boundary lies nearer (a leaf swung out beside the opening, seen
+  // face-on, has more points on it than the wall beside the other jamb, but the wall's line passes
+  // through the leaf's hinge and the leaf's line far from the wall).
+  int kind = 2;
+  if (kind_best[2] < p.min_inliers) {
+    const auto edge_off = [&](int k) {
+      const ColumnBoundary& e = c[static_cast<std::size_t>(edges[1 - k])];
+      return std::abs((Eigen::Vector2d(e.x_m, e.y_m) - kind_a[k]).dot(kind_normal[k]));
+    };
+    const bool left_ok = kind_best[0] >= p.min_inliers, right_ok = kind_best[1] >= p.min_inliers;
+    if (!left_ok && !right_ok) return false;
+    kind = left_ok && (!right_ok || edge_off(0) <= edge_off(1)) ? 0 : 1;
+  }
+
   // Least squares on the supporting points, three times over: their centroid and principal direction.
-  Eigen::Vector2d mean = best_a, normal = best_normal;
+  Eigen::Vector2d mean = kind_a[kind], normal = kind_normal[kind];
   std::vector<char> member(pts.size());
   for (int round = 0; round < 3; ++round) {
     std::fill(member.begin(), member.end(), 0);
@@ -237,25 +261,39 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   // Each side's jamb: its first inlier from the opening outward, or its edge column's boundary on the line.
   Eigen::Vector2d jamb[2];
   int column[2] = {g.left_column, g.right_column};
-  bool on_line = true;
+  bool found[2] = {false, false};
+  const auto on_line_at = [&](const Eigen::Vector2d& xy) -> Eigen::Vector2d { return xy - (xy - mean).dot(normal) * normal; };
   for (int side = 0; side < 2; ++side) {
-    bool found = false;
     for (const Sample& s : pts) {  // in walking order per side
       if (s.side != side || std::abs((s.xy - mean).dot(normal)) >= tolerance(s.xy)) continue;
-      jamb[side] = s.xy - (s.xy - mean).dot(normal) * normal;
+      jamb[side] = on_line_at(s.xy);
       column[side] = s.column;
-      found = true;
+      found[side] = true;
       break;
     }
-    if (!found) {
-      // The edge column's boundary, moved onto the line along its normal: a reveal seen at an angle, or
-      // a leaf at its hinge, runs along the door normal from the jamb.
-      const ColumnBoundary& e = c[static_cast<std::size_t>(column[side])];
-      const Eigen::Vector2d xy(e.x_m, e.y_m);
-      jamb[side] = xy - (xy - mean).dot(normal) * normal;
-      on_line = false;
+  }
+  for (int side = 0; side < 2; ++side) {
+    if (found[side]) continue;
+    // The edge column's boundary, moved onto the line along its normal: a reveal seen at an angle, or
+    // a leaf at its hinge, runs along the door normal from the jamb. Where the other jamb is on the
+    // line, the boundary of this side that lies nearest it along the line: a leaf swung in past
+    // square ends beyond its hinge, so its end would widen the opening by its overhang.
+    const ColumnBoundary& e = c[static_cast<std::size_t>(column[side])];
+    jamb[side] = on_line_at(Eigen::Vector2d(e.x_m, e.y_m));
+    if (!found[1 - side]) continue;
+    const Eigen::Vector2d outward = (jamb[side] - jamb[1 - side]).normalized();
+    double nearest = (jamb[side] - jamb[1 - side]).dot(outward);
+    for (const Sample& s : pts) {
+      if (s.side != side) continue;
+      const Eigen::Vector2d q = on_line_at(s.xy);
+      const double t = (q - jamb[1 - side]).dot(outward);
+      if (t > 0.0 && t < nearest) {
+        nearest = t;
+        jamb[side] = q;
+      }
     }
   }
+  const bool on_line = found[0] && found[1];
   g.left_m = jamb[0];
   g.right_m = jamb[1];
   g.left_column = column[0];
@@ -327,6 +365,21 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     add(left, right, false);
     stepped_left.push_back(left);
     stepped_right.push_back(right);
+    // Where that end lies deeper than the jamb it pairs with, it may be what is seen through the
+    // opening past a leaf swung in (the far wall of a short room, whose returns begin beyond a
+    // shadow or a stretch of no return): the opening may also end at the next column that steps
+    // near again, the other jamb.
+    if (c[right].x_m > bl.x_m + p.jump_m) {
+      inside = c[right].x_m;
+      std::size_t other = right + 1;
+      for (; other < n; ++other) {
+        const ColumnBoundary& b = c[other];
+        if (!b.valid) continue;
+        if (b.x_m + p.jump_m < inside && b.x_m < bl.x_m + kMaxJambDepthDifference_m) break;
+        inside = b.x_m;
+      }
+      if (other < n) add(left, other, false);
+    }
     left = right - 1;
   }
   // Openings with a depth step on one side only: a leaf swung in along the other

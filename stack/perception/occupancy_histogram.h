@@ -27,6 +27,10 @@ struct DoorLineParams {
   // A door line faces the chair within this angle (VALIDATE-DOORS takes doors within 45 deg): a
   // leaf swung towards the chair beside the opening, seen from the side at 58 deg, is no door line.
   double max_angle_rad{0.873};  // 50 deg
+  // A side's run of inliers runs along the line within this angle (its first to last inlier): a
+  // line crossing the wall beside one jamb and the far wall of a corridor behind the other at 40 deg
+  // and 12 deg picks up a band-width's run of each, but across it.
+  double max_run_angle_rad{0.26};  // 15 deg
 };
 void load(ParamReader& r, DoorLineParams& p);
 
@@ -36,7 +40,7 @@ struct HistogramParams {
   double depth_tolerance_m{0.04};  // a pixel is "at the median" within this ...
   double depth_tolerance_k{0.02};  // ... plus this fraction of the median
   double min_height_m{0.5};        // accumulated height that makes a column an obstacle boundary ...
-  double min_visible_fraction{0.3};  // ... or this share of the floor-to-ceiling band I_D sees at that depth,
+  double min_visible_fraction{0.15};  // ... or this share of the floor-to-ceiling band I_D sees at that depth,
                                      // if less (near the chair the view shows less than min_height_m of a wall)
   double max_range_m{4.5};         // farther returns are ignored
   double jump_m{0.35};             // depth step from a jamb into the opening

@@ -189,6 +189,78 @@ TEST(DoorDetection, ALeafBesideTheOpeningSeenFromTheSideIsNoDoorLine) {
   expect_clear_opening(s, s.name);
 }
 
+// A generated door of the 1,000-door run (paper, seed 1) seen from where its user waited.
+worlds::Scenario waiting_at(int index, double x, double y, double yaw_deg) {
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, index);
+  s.chair = {x, y, yaw_deg};
+  return s;
+}
+
+TEST(DoorDetection, AnOpeningMayEndPastWhatIsSeenThroughItBesideALeafSwungIn) {
+  // Two doors never offered in the 1,000-door run, each with its leaf swung into a short room (the
+  // far wall 1.8-2.2 m past the door line). Walking across the opening from the leaf's end, the first
+  // boundary a step nearer than the last return is the far wall (after a stretch of no return past
+  // the leaf), and it lies within a door's depth of the leaf's end, so the opening ended there:
+  // "narrow 0.23 m". It may now also end at the next column that steps near again: the jamb.
+  expect_clear_opening(waiting_at(974, -1.51469, -0.29619, 2.18), "paper_00974");
+  expect_clear_opening(waiting_at(241, -1.52727, -0.51137, 24.63), "paper_00241");
+}
+
+TEST(DoorDetection, WithoutTheWallBesideOneJambTheDoorLineRunsThroughItsHinge) {
+  // Two more never offered, 1.5 m out and 24-30 deg off: a leaf swung towards the chair at one jamb
+  // hides the wall beside it, and its face (48 deg from facing the chair) has more boundaries than
+  // the wall beside the other jamb. The fit took the leaf's line and moved the other jamb 0.8 m
+  // onto it. Lacking a line through the wall on both sides, the door line is now the one-sided
+  // line that the other side's edge lies nearer: the wall, which meets the leaf at its hinge.
+  expect_clear_opening(waiting_at(254, -1.52710, 0.58190, -24.12), "paper_00254");
+  expect_clear_opening(waiting_at(900, -1.51944, -0.77887, 29.77), "paper_00900");
+}
+
+TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
+  // Never offered either: a 1.54 m door whose leaf, swung into the room at 104 deg, is seen from
+  // 1.5 m out and 20 deg off; the wall beside it is out of view. The jamb was the leaf's end moved
+  // onto the wall line, and past square the end overhangs the hinge (by 0.36 m): 1.82 m, "wide".
+  // The jamb is now the boundary on that side nearest the other jamb along the line, the hinge's.
+  const worlds::Scenario s = waiting_at(778, -1.53019, -0.76823, 20.39);
+  const Seen seen = look(s);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  // The wall line is fitted beside one jamb only, 0.35 m of it: extrapolated across the opening, a
+  // degree of error moves the hinge's projection a few centimetres.
+  EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.10);
+}
+
+TEST(DoorDetection, ASparselySeenLeafAtAGrazingAngleIsABoundary) {
+  // paper_00004 of seed 11, the one pose of the detection evaluation's 85 that was missed: 1.34 m
+  // out, its leaf swung towards the chair at the right jamb is seen at a grazing angle, and returns
+  // only one pixel in six or so. Its columns made no boundary (at most 30 % of the band I_D sees at
+  // that depth), so the opening ran across it and off the image. With 15 %, the leaf is a boundary.
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 4);
+  s.chair.x_m *= 0.7;
+  s.chair.y_m *= 0.7;
+  s.chair.yaw_deg *= 0.7;
+  const Seen seen = look(s);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  // As in ALeafAtItsHingeLeavesTheJambOnTheWallLine: the leaf's thickness and the stops' depth may
+  // not be taken off where its face near the hinge returns nothing.
+  EXPECT_GT(seen.door->width_m, s.clear_width_m() - 0.03);
+  EXPECT_LT(seen.door->width_m, s.clear_width_m() + s.door.leaf_thickness_m + 2.0 * s.doorway.stop_depth_m + 0.01);
+}
+
+TEST(DoorDetection, ADoorLineRunsAlongTheWallsItIsFittedTo) {
+  // hard_00029 (seed 1) from its start pose, 1.9 m out and 26 deg off: double glass leaves and a
+  // glass sidelight return nothing, so beside the right jamb the sensors see the corridor's far wall,
+  // 1.75 m behind the door line. A line crossing the wall beside the left jamb at 40 deg and the far
+  // wall at 12 deg had a run of inliers longer than min_run_m on each (the inlier band is 5-7 cm
+  // wide), and an "opening" 0.7 m past the door plane and a metre off its centre was offered: the
+  // closed loop drove for it. A side's run must now run along the line.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kHard, 1, 29);
+  const Seen seen = look(s);
+  if (seen.door) {
+    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+    EXPECT_LT(centre.norm(), 0.1) << "a door offered at (" << centre.x() << ", " << centre.y() << ")";
+  }
+}
+
 TEST(DoorDetection, ALeafSwungTowardsTheChairAtAGrazingAngleNarrowsTheOpening) {
   // paper_00051 of seed 12 from its start pose (2.6 m out, 12 deg off): the leaf, swung towards
   // the chair at the right jamb, is seen at so grazing an angle that no column sees enough of it
