@@ -125,6 +125,10 @@ Summary summarize(const std::vector<nlohmann::json>& results) {
     if (o == static_cast<int>(sim::Outcome::kSuccess)) ++s.successes;
     if (r.value("contacts", 0) > 0) ++s.collisions;
     if (r.value("pedestrian_contact", false)) ++s.pedestrian_contacts;
+    if (r.value("lined_up", false)) {
+      ++s.lined_up;
+      if (o == static_cast<int>(sim::Outcome::kSuccess)) ++s.lined_up_successes;
+    }
     if (!r.value("passable", true)) {
       ++s.impassable;
       if (r.value("offered", false)) ++s.impassable_offered;
@@ -162,6 +166,8 @@ nlohmann::json to_json(const Summary& s) {
   j["pedestrian_contacts"] = s.pedestrian_contacts;
   j["impassable"] = s.impassable;
   j["impassable_offered"] = s.impassable_offered;
+  j["lined_up"] = s.lined_up;
+  j["lined_up_successes"] = s.lined_up_successes;
   j["median_detection_distance_m"] = s.median_detection_distance_m;
   j["median_time_to_traverse_s"] = s.median_time_to_traverse_s;
   j["median_min_clearance_m"] = s.median_min_clearance_m;
@@ -204,6 +210,7 @@ void print_summary(const Summary& s, const std::string& title) {
   }
   std::printf("  collisions         %d (pedestrians touched: %d)\n", s.collisions, s.pedestrian_contacts);
   if (s.impassable) std::printf("  impassable gaps    %d, door icon offered on %d\n", s.impassable, s.impassable_offered);
+  if (s.lined_up) std::printf("  lined up           %d (no icon where the user waited; %d of them then succeeded)\n", s.lined_up, s.lined_up_successes);
   std::printf("  median             detection at %.2f m, traversal %.1f s, clearance %.1f cm\n", s.median_detection_distance_m,
               s.median_time_to_traverse_s, 100.0 * s.median_min_clearance_m);
   const double cpu = s.depth_s + s.stack_s + s.physics_s + s.other_s;

@@ -51,6 +51,22 @@ int SimulatedUser::obstacle_along(const Transform2<frame::World, frame::Vehicle>
   return 0;
 }
 
+bool SimulatedUser::way_clear(const Transform2<frame::World, frame::Vehicle>& pose, const Eigen::Vector2d& to) const {
+  const Eigen::Vector2d d = to - pose.translation_m;
+  const double yaw = std::atan2(d.y(), d.x());
+  const double turn = wrap_angle(yaw - pose.yaw_rad);
+  for (double f = 0.1; f <= 1.0 + 1e-9; f += 0.1) {
+    if (turn_touches(pose, f * turn)) return false;
+  }
+  const int steps = static_cast<int>(std::ceil(d.norm() / 0.05));
+  for (int i = 1; i <= steps; ++i) {
+    const Eigen::Vector2d at = pose.translation_m + (static_cast<double>(i) / steps) * d;
+    const Polygon2 fp = footprint_at(chair_footprint_, at.x(), at.y(), yaw);
+    if (std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Polygon2& o) { return fp.intersects(o); })) return false;
+  }
+  return true;
+}
+
 bool SimulatedUser::turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const {
   if (obstacles_.empty() || chair_footprint_.empty()) return false;
   const Polygon2 fp = footprint_at(chair_footprint_, pose.x(), pose.y(), pose.yaw_rad + dyaw);
@@ -108,15 +124,30 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         if (first_press_s_ < 0.0) first_press_s_ = t;
       }
     } else if (!icon || presses_ >= p_.max_presses) {
-      // Drive towards the opening; stop short of the wall and wait for the icon.
-      const Eigen::Vector2d aim(0.0, target_y_m_);
-      const Eigen::Vector2d to = aim - pose.translation_m;
+      // Drive towards the opening; stop short of the wall and wait for the icon. Lining up: drive
+      // to the point on the door's normal instead, then wait again.
+      const Eigen::Vector2d door(0.0, target_y_m_);
+      const Eigen::Vector2d line_up(-p_.wait_distance_m, target_y_m_);
+      if (lining_up_ && ((pose.translation_m - line_up).norm() < 0.15 || t - line_up_since_s_ > p_.line_up_max_s)) {
+        lining_up_ = false;
+        waiting_since_s_ = t;
+      }
+      const Eigen::Vector2d to = (lining_up_ ? line_up : door) - pose.translation_m;
       const double desired = std::atan2(to.y(), to.x()) + heading_offset_rad_;
       const double err = wrap_angle(desired - pose.yaw_rad);
-      const bool arrived = pose.x() > -p_.wait_distance_m;
+      const bool arrived = !lining_up_ && pose.x() > -p_.wait_distance_m;
       if (arrived || presses_ >= p_.max_presses) {
         if (waiting_since_s_ < 0.0) waiting_since_s_ = t;
         if (t - waiting_since_s_ > p_.give_up_s) gave_up_ = true;
+        if (presses_ == 0 && p_.line_up_after_s >= 0.0 && !line_up_considered_ &&
+            t - waiting_since_s_ > p_.line_up_after_s && std::abs(pose.y() - target_y_m_) > p_.line_up_offset_m) {
+          // Only along a way it can see is clear: turning on the spot to the point, then straight to it.
+          line_up_considered_ = true;
+          if (way_clear(pose, line_up)) {
+            lining_up_ = true;
+            line_up_since_s_ = t;
+          }
+        }
         // Face the door while waiting: turn on the spot (no forward deflection).
         const double face = wrap_angle(std::atan2(to.y(), to.x()) - pose.yaw_rad);
         // ... unless that turn would swing the chair into something.
@@ -128,7 +159,11 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
             jx = std::clamp(-p_.turn_gain * face, -0.5, 0.5);
           }
         }
-      } else if (int side = obstacle_along(pose, pose.yaw_rad); side != 0) {
+      } else if (int side = obstacle_along(pose, pose.yaw_rad); side != 0 && lining_up_) {
+        // Something in the way of lining up (it was clear when it set off): stop and wait there.
+        lining_up_ = false;
+        waiting_since_s_ = t;
+      } else if (side != 0) {
         // Something in the way: slow right down and turn away from it, or the other way if that
         // turn would swing the chair into something; if both would, stop.
         const double away = side > 0 ? -0.2 : 0.2;  // yaw change of a turn away from it
@@ -152,6 +187,11 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         } else {
           jx = hold ? 0.0 : std::clamp(-p_.turn_gain * err, -0.6, 0.6);
           jy = hold || std::abs(err) < 0.5 ? p_.cruise_joystick : 0.25;
+          // Lining up, the wall is near ahead: turn on the spot towards the point, then drive to it.
+          if (lining_up_ && (hold || std::abs(err) > 0.2)) {
+            jy = 0.0;
+            if (hold) jx = 0.0;
+          }
         }
       }
     }

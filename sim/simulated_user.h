@@ -2,8 +2,9 @@
 // The simulated chair user, a node on the bus (issue 7). Drives towards the
 // door the way a person would - steering for a heading with a slow random
 // error, slowing to turn, letting go of the joystick now and then - and waits
-// short of the wall for the door icon; presses the CoPilot button a reaction
-// time after the DISPLAY shows it. Profiles: a joystick user; a head-array
+// short of the wall for the door icon (if none comes, lines up with the door
+// and waits again); presses the CoPilot button a reaction time after the
+// DISPLAY shows it. Profiles: a joystick user; a head-array
 // user (pads held to drive, a tap to start, no proportional input); a user who
 // grabs the joystick back a set time into the traversal.
 
@@ -25,6 +26,12 @@ struct SimulatedUserParams {
   double cruise_joystick{0.55};   // forward deflection while heading right
   double turn_gain{1.5};          // joystick x per radian of heading error
   double give_up_s{8.0};          // waiting this long without an icon, the user gives up
+  // Waiting this long without an icon more than line_up_offset_m off the door's normal, the user
+  // lines up with the door, as a person would before trying it: drives to the point on its normal
+  // wait_distance_m out (for at most line_up_max_s), faces the door and waits again. < 0: never.
+  double line_up_after_s{3.0};
+  double line_up_offset_m{0.25};
+  double line_up_max_s{12.0};
   int max_presses{5};             // after that many stops the user gives up too
   double tap_s{0.2};              // head array: a tap's press-to-release time
   // Like a person, the user does not drive into someone: the joystick is let go
@@ -57,6 +64,7 @@ class SimulatedUser {
   bool overrode() const { return overrode_; }
   int presses() const { return presses_; }
   double first_icon_s() const { return first_icon_s_; }  // < 0 if never shown
+  bool lined_up() const { return line_up_since_s_ >= 0.0; }  // it drove to line up with the door
   double first_press_s() const { return first_press_s_; }
 
  private:
@@ -65,6 +73,9 @@ class SimulatedUser {
   // 0 if driving on straight along yaw_rad is clear; else +1 / -1: the obstacle ahead is to the
   // left / right of the chair.
   int obstacle_along(const Transform2<frame::World, frame::Vehicle>& pose, double yaw_rad) const;
+  // Whether the chair can turn on the spot to face `to` (world) and drive straight there without
+  // touching an obstacle it sees.
+  bool way_clear(const Transform2<frame::World, frame::Vehicle>& pose, const Eigen::Vector2d& to) const;
   // Whether the chair's footprint, turned on the spot by dyaw, touches an obstacle.
   bool turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const;
   std::vector<Polygon2> obstacles_;
@@ -81,6 +92,9 @@ class SimulatedUser {
   double hesitate_until_s_{-1.0};
   double icon_since_s_{-1.0};
   double waiting_since_s_{-1.0};
+  double line_up_since_s_{-1.0};  // when it set off to line up (< 0: it has not)
+  bool lining_up_{false};
+  bool line_up_considered_{false};
   double traverse_since_s_{-1.0};
   double tap_release_s_{-1.0};
   double first_icon_s_{-1.0}, first_press_s_{-1.0};

@@ -165,6 +165,24 @@ TEST(ClosedLoop, TheUserSteersRoundALeafAndATableItSees) {
   }
 }
 
+// paper_00881 of the 1,000-door run: where its user waited, 1.6 m out and 25 deg off the door's
+// normal, the leaf swung towards the chair hides the left jamb (its face is seen edge-on and
+// returns nothing), so no door can be seen and the icon never came. A person would line up with
+// the door and try again; the simulated user does so after 3 s, along a way it sees is clear.
+TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 881);
+  EpisodeParams stay = fast();
+  stay.user.line_up_after_s = -1.0;
+  const EpisodeResult waited = run_episode(s, chair(), stay);
+  EXPECT_EQ(waited.outcome, Outcome::kNeverDetected) << waited.detail;
+  EXPECT_FALSE(waited.lined_up);
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_TRUE(r.lined_up);
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_NE(to_json(r).find("\"lined_up\":true"), std::string::npos);
+}
+
 TEST(ClosedLoop, SameScenarioSameEpisode) {
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
   s.faults.can.drop_probability = 0.05;
