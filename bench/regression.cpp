@@ -210,7 +210,7 @@ void print_summary(const Summary& s, const std::string& title) {
   }
   std::printf("  collisions         %d (pedestrians touched: %d)\n", s.collisions, s.pedestrian_contacts);
   if (s.impassable) std::printf("  impassable gaps    %d, door icon offered on %d\n", s.impassable, s.impassable_offered);
-  if (s.lined_up) std::printf("  lined up           %d (no icon where the user waited; %d of them then succeeded)\n", s.lined_up, s.lined_up_successes);
+  if (s.lined_up) std::printf("  lined up           %d (no icon where the user waited; %d of those episodes succeeded)\n", s.lined_up, s.lined_up_successes);
   std::printf("  median             detection at %.2f m, traversal %.1f s, clearance %.1f cm\n", s.median_detection_distance_m,
               s.median_time_to_traverse_s, 100.0 * s.median_min_clearance_m);
   const double cpu = s.depth_s + s.stack_s + s.physics_s + s.other_s;

@@ -165,6 +165,10 @@ void write_report_html(const std::string& path, const std::string& title, const 
   h << "<tr><th>collisions</th><td class='" << (s.collisions ? "bad" : "ok") << "'>" << s.collisions
     << " (pedestrians touched: " << s.pedestrian_contacts << ")</td></tr>";
   if (s.impassable) h << "<tr><th>impassable gaps offered</th><td>" << s.impassable_offered << " of " << s.impassable << "</td></tr>";
+  if (s.lined_up) {
+    h << "<tr><th>lined up (no icon where the user waited)</th><td>" << s.lined_up << ", " << s.lined_up_successes
+      << " of them successes</td></tr>";
+  }
   h << "<tr><th>median detection distance</th><td>" << num(s.median_detection_distance_m, 2) + " m" << "</td></tr>";
   h << "<tr><th>median traversal time</th><td>" << num(s.median_time_to_traverse_s, 1) + " s" << "</td></tr>";
   h << "<tr><th>median clearance to the frame</th><td>" << num(100 * s.median_min_clearance_m, 1) + " cm" << "</td></tr>";
