@@ -352,15 +352,18 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     if (!bl.valid) continue;
     // An opening starts where the next column sees nothing standing, or something far behind.
     if (c[left + 1].valid && c[left + 1].x_m < bl.x_m + p.jump_m) continue;
-    // It ends at the first column that steps near again, near enough to be the other jamb.
-    double inside = 1e9;  // depth of what was last seen through the opening
-    std::size_t right = left + 1;
-    for (; right < n; ++right) {
-      const ColumnBoundary& b = c[right];
-      if (!b.valid) continue;
-      if (b.x_m + p.jump_m < inside && b.x_m < bl.x_m + kMaxJambDepthDifference_m) break;
-      inside = b.x_m;
-    }
+    // It ends at the first column that steps near again, near enough to be the other jamb: from
+    // `from` on, with `inside` the depth last seen through the opening (n if none does).
+    const auto steps_near = [&](std::size_t from, double inside) {
+      for (; from < n; ++from) {
+        const ColumnBoundary& b = c[from];
+        if (!b.valid) continue;
+        if (b.x_m + p.jump_m < inside && b.x_m < bl.x_m + kMaxJambDepthDifference_m) break;
+        inside = b.x_m;
+      }
+      return from;
+    };
+    const std::size_t right = steps_near(left + 1, 1e9);
     if (right >= n) break;  // the opening runs off the image: its other side is not seen
     add(left, right, false);
     stepped_left.push_back(left);
@@ -370,15 +373,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     // shadow or a stretch of no return): the opening may also end at the next column that steps
     // near again, the other jamb.
     if (c[right].x_m > bl.x_m + p.jump_m) {
-      inside = c[right].x_m;
-      std::size_t other = right + 1;
-      for (; other < n; ++other) {
-        const ColumnBoundary& b = c[other];
-        if (!b.valid) continue;
-        if (b.x_m + p.jump_m < inside && b.x_m < bl.x_m + kMaxJambDepthDifference_m) break;
-        inside = b.x_m;
-      }
-      if (other < n) add(left, other, false);
+      if (const std::size_t other = steps_near(right + 1, c[right].x_m); other < n) add(left, other, false);
     }
     left = right - 1;
   }
