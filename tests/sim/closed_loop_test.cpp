@@ -183,6 +183,19 @@ TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
   EXPECT_NE(to_json(r).find("\"lined_up\":true"), std::string::npos);
 }
 
+// paper_00030 and 00169 of seed 2: a door whose leaf, swung towards the chair, is seen at a grazing
+// angle and returns only sparse pixels. With a boundary made at 15 % of the band I_D sees (not
+// 30 %), the stack measured these doors differently and drove the chair into the leaf, both times
+// while traversing (the held-out 1,000-door run of the seventh session). They must not touch it.
+TEST(ClosedLoop, TheStackDoesNotDriveIntoALeafSeenAtAGrazingAngle) {
+  for (const int index : {30, 169}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 2, index);
+    const EpisodeResult r = run_episode(s, chair(), fast());
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+    EXPECT_NE(r.outcome, Outcome::kCollision) << s.name << ": " << r.detail;
+  }
+}
+
 TEST(ClosedLoop, SameScenarioSameEpisode) {
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
   s.faults.can.drop_probability = 0.05;

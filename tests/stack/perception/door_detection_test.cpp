@@ -229,23 +229,6 @@ TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.10);
 }
 
-TEST(DoorDetection, ASparselySeenLeafAtAGrazingAngleIsABoundary) {
-  // paper_00004 of seed 11, the one pose of the detection evaluation's 85 that was missed: 1.34 m
-  // out, its leaf swung towards the chair at the right jamb is seen at a grazing angle, and returns
-  // only one pixel in six or so. Its columns made no boundary (at most 30 % of the band I_D sees at
-  // that depth), so the opening ran across it and off the image. With 15 %, the leaf is a boundary.
-  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 4);
-  s.chair.x_m *= 0.7;
-  s.chair.y_m *= 0.7;
-  s.chair.yaw_deg *= 0.7;
-  const Seen seen = look(s);
-  ASSERT_TRUE(seen.door.has_value()) << why(seen);
-  // As in ALeafAtItsHingeLeavesTheJambOnTheWallLine: the leaf's thickness and the stops' depth may
-  // not be taken off where its face near the hinge returns nothing.
-  EXPECT_GT(seen.door->width_m, s.clear_width_m() - 0.03);
-  EXPECT_LT(seen.door->width_m, s.clear_width_m() + s.door.leaf_thickness_m + 2.0 * s.doorway.stop_depth_m + 0.01);
-}
-
 TEST(DoorDetection, ADoorLineRunsAlongTheWallsItIsFittedTo) {
   // hard_00029 (seed 1) from its start pose, 1.9 m out and 26 deg off: double glass leaves and a
   // glass sidelight return nothing, so beside the right jamb the sensors see the corridor's far wall,
