@@ -140,9 +140,7 @@ TEST(ClosedLoop, TheUserLetsGoForSomeoneAhead) {
 
 // paper_00510 of the 1,000-door run: the user, driving up to the door before pressing, drove
 // into the free end of a leaf swung towards the chair; hard_00018: into a table. A person steers
-// round what they see (checked with the look-ahead turned off: hard_00018 then collides, and
-// paper_00510 stops blocked against the leaf's end, unable to turn away; before the door-line fit
-// changed the door the stack drove for, it collided there too). Then paper_00510 goes through;
+// round what they see (checked with the look-ahead turned off). Then paper_00510 goes through;
 // hard_00018 stops in the squeeze between the table's corner and the leaf (the costmap keeps the
 // corner it passes in the sensors' blind zone), which is not the user's doing.
 TEST(ClosedLoop, TheUserSteersRoundALeafAndATableItSees) {
@@ -151,11 +149,7 @@ TEST(ClosedLoop, TheUserSteersRoundALeafAndATableItSees) {
     EpisodeParams careless = fast();
     careless.user.avoid_ahead_m = 0.0;
     const EpisodeResult hit = run_episode(s, chair(), careless);
-    if (profile == worlds::Profile::kHard) {
-      EXPECT_EQ(hit.outcome, Outcome::kCollision) << s.name << " should be a real threat: " << hit.detail;
-    } else {
-      EXPECT_EQ(hit.outcome, Outcome::kStoppedBlocked) << s.name << " should be a real threat: " << hit.detail;
-    }
+    EXPECT_EQ(hit.outcome, Outcome::kCollision) << s.name << " should be a real threat: " << hit.detail;
     const EpisodeResult r = run_episode(s, chair(), fast());
     EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
     EXPECT_NE(r.outcome, Outcome::kCollision) << s.name << ": " << r.detail;
