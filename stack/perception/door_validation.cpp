@@ -24,6 +24,9 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("max_wall_angle_rad", p.max_wall_angle_rad);
   r.field("edge_columns", p.edge_columns);
   r.field("corridor_margin_m", p.corridor_margin_m);
+  r.field("unseen_edge_margin_m", p.unseen_edge_margin_m);
+  r.field("unseen_edge_columns", p.unseen_edge_columns);
+  r.field("unseen_edge_step_m", p.unseen_edge_step_m);
   r.ensure(p.min_width_m > 0.0 && p.min_width_m < p.max_width_m, "max_width_m", "must exceed min_width_m > 0");
   r.ensure(p.max_yaw_rad > 0.0 && p.max_yaw_rad < 1.58, "max_yaw_rad", "must be in (0, pi/2)");
   r.ensure(p.min_free_fraction >= 0.0 && p.min_free_fraction <= 1.0, "min_free_fraction", "must be in [0, 1]");
@@ -48,6 +51,40 @@ bool walls_beside(const DoorwayGap& g, const Eigen::Vector2d& normal, int width_
     aligned += (dir.dot(along) > min_cos || (other_at_edge && -dir.dot(normal) > min_cos)) ? 1 : 0;
   }
   return aligned > 0;
+}
+
+// A surface nearer a sensor than its minimum range (along its optical axis) returns nothing, so a
+// wall or cabinet face the chair stands close to ends, in I_D, where it crosses that range: its
+// boundary stops there, with nothing seen past it, and no edge of the world. A jamb that lies at
+// a sensor's minimum range with nothing farther seen in the columns just inside it is such an end.
+bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p) {
+  // The sensor that saw most of column u (the fused image keeps each pixel's nearer point).
+  const auto seen_by = [&](int u) {
+    std::vector<int> votes(d.sensor_origins_vehicle_m.size(), 0);
+    for (int v = 0; v < d.height && u >= 0 && u < d.width; ++v) {
+      const auto i = static_cast<std::size_t>(v * d.width + u);
+      if (d.x_m[i] > 0.0f && i < d.sensor.size() && d.sensor[i] < votes.size()) ++votes[d.sensor[i]];
+    }
+    return votes.empty() ? std::size_t{0} : static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+  };
+  const auto at_min_range = [&](const Eigen::Vector2d& jamb_F, int column) {
+    const std::size_t k = seen_by(column);
+    if (k >= d.sensor_origins_vehicle_m.size() || k >= d.sensor_axes_vehicle.size() || k >= d.sensor_min_range_m.size())
+      return false;
+    const Eigen::Vector2d jamb = jamb_F + d.origin_vehicle_m.head<2>();
+    const double z = (jamb - d.sensor_origins_vehicle_m[k].head<2>()).dot(d.sensor_axes_vehicle[k].head<2>());
+    return z > 0.0 && z < d.sensor_min_range_m[k] + p.unseen_edge_margin_m;
+  };
+  // Columns [from, to) of I_D return nothing beyond the jamb (at forward distance x).
+  const auto nothing_past = [&](int from, int to, double x) {
+    for (int u = std::max(0, from); u < std::min(d.width, to); ++u)
+      for (int v = 0; v < d.height; ++v)
+        if (d.at(u, v) > x + p.unseen_edge_step_m) return false;
+    return true;
+  };
+  const int k = p.unseen_edge_columns;
+  return (at_min_range(g.left_m, g.left_column) && nothing_past(g.left_column + 1, g.left_column + 1 + k, g.left_m.x())) ||
+         (at_min_range(g.right_m, g.right_column) && nothing_past(g.right_column - k, g.right_column, g.right_m.x()));
 }
 
 // One ray-traced column of an opening: did something stand in the passage, and
@@ -80,6 +117,8 @@ DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorV
     c.rejection = DoorRejection::kYaw;
   } else if (!walls_beside(g, door.normal, d.width, p)) {
     c.rejection = DoorRejection::kNoWall;
+  } else if (unseen_edge(g, d, p)) {
+    c.rejection = DoorRejection::kUnseenEdge;
   } else {
     // Ray trace through the opening: every column between the jambs must see
     // nothing standing closer than one chair length past the sill line.
@@ -147,23 +186,35 @@ std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, c
   std::vector<TracedColumn> traced, retraced;
   for (const DoorwayGap& g : gaps) {
     DoorCandidate c = validate_gap(g, d, p, floor_z_F, traced);
-    // Blocked only beside the jambs (a leaf swung towards the chair, seen at a grazing angle,
-    // leaves too few returns to be a column boundary, but enough to stop the ray trace): the
-    // clear opening runs between the blocked edges. It is validated again, narrowed to them.
-    if (c.rejection == DoorRejection::kBlocked && !traced.empty()) {
-      std::size_t l = 0, r = traced.size();
+    // What stops a ray inside the passage narrows the clear opening from its nearer jamb: a leaf
+    // open short of square leans over the opening past the sill, and one swung towards the chair
+    // and seen at a grazing angle leaves too few returns to be a column boundary, but enough to
+    // stop the ray trace. The opening between the nearest such stops is validated again: a valid
+    // one takes its width and centre from it, and one blocked only there is valid if that is.
+    if ((c.rejection == DoorRejection::kNone || c.rejection == DoorRejection::kBlocked) && !traced.empty()) {
+      std::size_t l = 0, r = traced.size();  // the narrowed opening's columns: traced[l, r)
       double left_t = 0.0, right_t = 1.0;
-      while (l < r && traced[l].blocked) left_t = std::max(left_t, traced[l++].along);
-      while (r > l && traced[r - 1].blocked) right_t = std::min(right_t, traced[--r].along);
-      if ((l > 0 || r < traced.size()) && right_t - left_t > 0.0) {
+      for (std::size_t i = 0; i < traced.size(); ++i) {
+        if (!traced[i].blocked) continue;
+        if (traced[i].along < 0.5 && traced[i].along > left_t) {
+          left_t = traced[i].along;
+          l = std::max(l, i + 1);
+        } else if (traced[i].along >= 0.5 && traced[i].along < right_t) {
+          right_t = traced[i].along;
+          r = std::min(r, i);
+        }
+      }
+      if (right_t <= left_t || r <= l) {
+        c.rejection = DoorRejection::kBlocked;  // stopped on both sides of the middle: nothing clear between
+      } else if (l > 0 || r < traced.size()) {
         DoorwayGap narrowed = g;
         const Eigen::Vector2d across = g.right_m - g.left_m;
-        narrowed.left_m = g.left_m + std::clamp(left_t, 0.0, 1.0) * across;
-        narrowed.right_m = g.left_m + std::clamp(right_t, 0.0, 1.0) * across;
+        narrowed.left_m = g.left_m + left_t * across;
+        narrowed.right_m = g.left_m + right_t * across;
         if (l > 0) narrowed.left_column = traced[l - 1].u;
         if (r < traced.size()) narrowed.right_column = traced[r].u;
         DoorCandidate again = validate_gap(narrowed, d, p, floor_z_F, retraced);
-        if (again.rejection == DoorRejection::kNone) c = again;
+        if (c.rejection == DoorRejection::kNone || again.rejection == DoorRejection::kNone) c = again;
       }
     }
     out.push_back(c);

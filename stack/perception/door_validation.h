@@ -33,6 +33,12 @@ struct DoorValidationParams {
   double thin_obstacle_lead_m{0.15};   // ... counted from this far in front of the sill line (a table's top
                                        // overhangs its legs; a door's opening has nothing there below the header)
   double max_wall_angle_rad{0.61};     // the wall beside a jamb vs the door line (35 deg): else no wall
+  // A jamb within this of a sensor's minimum range (along its axis), with no return farther than
+  // it by unseen_edge_step_m in the unseen_edge_columns just inside it, marks where a surface
+  // came under that range, not an edge.
+  double unseen_edge_margin_m{0.08};
+  int unseen_edge_columns{3};
+  double unseen_edge_step_m{0.05};
   int edge_columns{24};                // a jamb this close to I_D's edge with no wall seen beside it is cut off by
                                        // the view: then a leaf swung out (towards the chair) at the other jamb shows a door
 };
@@ -49,17 +55,21 @@ struct DoorDetection {
 };
 
 // Why a gap was not a door, for diagnostics and tests.
-enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall };
+// kUnseenEdge: a jamb where a surface came under a sensor's minimum range, not an edge.
+enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge };
 
 struct DoorCandidate {
   DoorDetection door;
   DoorRejection rejection{DoorRejection::kNone};
 };
 
-// Validates every gap; candidates come back in the order of `gaps`. A gap whose
-// ray trace is blocked only in runs of columns beside its jambs is validated
-// again, narrowed to the blocked edges (a leaf swung towards the chair at a
-// grazing angle stops the rays, though too few of its returns made a boundary).
+// Validates every gap; candidates come back in the order of `gaps`. Whatever stops
+// a ray inside the passage, within free_depth_m past the sill, narrows the opening
+// from its nearer jamb, and the narrowed opening is validated again: a leaf open
+// short of square leans over the opening past the sill, and a leaf swung towards
+// the chair at a grazing angle stops the rays, though too few of its returns made
+// a boundary. A gap blocked only there is valid if the narrowed one is; a valid
+// gap takes the narrowed one's width, centre and verdict.
 std::vector<DoorCandidate> validate_doors(const std::vector<DoorwayGap>& gaps, const FusedDepth& depth,
                                           const DoorValidationParams& params, double floor_z_F);
 

@@ -40,7 +40,11 @@ WarpFuse::WarpFuse(const std::vector<SensorMount>& sensors, const FusedImagePara
   f.origin_vehicle_m = mid;
   f.x_m.assign(static_cast<std::size_t>(f.width * f.height), 0.0f);
   f.sensor.assign(f.x_m.size(), 0);
-  for (const auto& s : sensors) f.sensor_origins_vehicle_m.push_back(s.T_vehicle_sensor.translation());
+  for (const auto& s : sensors) {
+    f.sensor_origins_vehicle_m.push_back(s.T_vehicle_sensor.translation());
+    f.sensor_axes_vehicle.push_back(s.T_vehicle_sensor.rotation().col(2));
+    f.sensor_min_range_m.push_back(s.intrinsics.min_range_m);
+  }
 
   for (const auto& s : sensors) {
     SensorRays r;

@@ -252,6 +252,19 @@ TEST(DoorDetection, ALeafSwungTowardsTheChairAtAGrazingAngleNarrowsTheOpening) {
   expect_clear_opening(worlds::generate_scenario(worlds::Profile::kPaper, 12, 51), "paper_00051 of seed 12");
 }
 
+TEST(DoorDetection, WhatStopsTheRayTraceInsideTheOpeningNarrowsIt) {
+  // negatives_00024 of seed 11 from its start pose (2.6 m out, 15 deg off): a 0.87 m doorway whose
+  // leaf, open 85 deg, leans over the opening, 0.75 m clear at its end 0.87 m past the sill. The
+  // jambs measure 0.83 m at the door line, and the leaf's face returns nothing at its grazing angle;
+  // one column of its end stops the ray trace 8 cm in from the hinge. It was offered.
+  const Seen leaning = look(worlds::generate_scenario(worlds::Profile::kNegatives, 11, 24));
+  EXPECT_FALSE(leaning.door.has_value()) << why(leaning);
+  // paper_00081 of seed 12 from its start pose (2.3 m out, 11 deg off): a leaf swung towards the
+  // chair at the right jamb stops a few rays though it makes no boundary; the door measured 5.5 cm
+  // too wide, and now at its clear width.
+  expect_clear_opening(worlds::generate_scenario(worlds::Profile::kPaper, 12, 81), "paper_00081 of seed 12");
+}
+
 TEST(DoorDetection, FindsAnAdaDoorAheadWithItsWidthCentreAndYaw) {
   // Head-on and moderately oblique views with both jambs in the sensors' fields of view.
   for (const auto& [width, x, y, yaw] : {std::tuple{0.90, -2.0, 0.0, 0.0}, std::tuple{0.85, -1.6, 0.3, 10.0},

@@ -1,8 +1,11 @@
-// VALIDATE-DOORS' wall rule (CoPilot §4.3.3) on hand-made gaps: an opening needs
-// a wall along the door line beside a jamb, or, where the other jamb is cut off
-// by the image edge, a leaf swung towards the chair.
+// VALIDATE-DOORS (CoPilot §4.3.3) on hand-made gaps: an opening needs a wall along
+// the door line beside a jamb, or, where the other jamb is cut off by the image
+// edge, a leaf swung towards the chair; what stands in the passage narrows it; a
+// jamb at a sensor's minimum range with nothing seen past it is no edge.
 
 #include "stack/perception/door_validation.h"
+
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -47,6 +50,68 @@ TEST(DoorValidation, ALeafTowardsTheChairCountsOnlyWhereTheOtherJambIsAtTheImage
   s.gap.left_wall_dir = {-1.0, 0.0};
   s.gap.right_wall_dir = {0.0, 1.0};                // something seen beside the right jamb: not cut off
   EXPECT_EQ(s.validate(), DoorRejection::kNoWall);
+}
+
+// Fills column u of I_D from floor to header with returns at forward distance x (seen by sensor k).
+void stand(FusedDepth& f, int u, float x, std::uint8_t k = 0) {
+  if (f.sensor.size() != f.x_m.size()) f.sensor.assign(f.x_m.size(), 0);
+  for (int v = 0; v < f.height; ++v) {
+    const std::size_t i = static_cast<std::size_t>(v * f.width + u);
+    f.x_m[i] = x;
+    f.sensor[i] = k;
+  }
+}
+
+TEST(DoorValidation, WhatStandsInThePassagePastTheSillNarrowsTheOpening) {
+  // A leaf hinged at the left jamb, open short of square: past the sill it leans over the
+  // opening, its end 0.5 m in. Ray-traced columns that end on it narrow the opening from the left.
+  const auto seen = [](double leaf_end_y, int every = 1) {
+    Scene s;
+    s.gap.left_wall_dir = {0.0, 1.0};
+    for (int u = s.gap.left_column + 1; u < s.gap.right_column; u += every)
+      if (s.fused.y_at(u, 2.5) > leaf_end_y) stand(s.fused, u, 2.5f);
+    return validate_doors({s.gap}, s.fused, DoorValidationParams{}, -1.2).front();
+  };
+  const DoorCandidate open = seen(0.44);  // the leaf stands out 1 cm: what the jambs measured
+  EXPECT_EQ(open.rejection, DoorRejection::kNone);
+  EXPECT_NEAR(open.door.width_m, 0.9, 0.02);
+  const DoorCandidate leaning = seen(0.40);  // 5 cm in: still an ADA door, narrower, its centre moved right
+  EXPECT_EQ(leaning.rejection, DoorRejection::kNone);
+  EXPECT_NEAR(leaning.door.width_m, 0.85, 0.02);
+  EXPECT_LT(leaning.door.centre_m.y(), -0.01);
+  EXPECT_EQ(seen(0.30).rejection, DoorRejection::kBlocked);  // 15 cm in: a sixth of the rays stop
+  // Seen at a grazing angle the leaf returns in one column of six: the opening's rays are nearly
+  // all free, but the few that stop leave 0.75 m clear.
+  EXPECT_EQ(seen(0.30, 6).rejection, DoorRejection::kTooNarrow);
+}
+
+TEST(DoorValidation, AJambWhereASurfaceCameUnderTheSensorsMinimumRangeIsNoEdge) {
+  // The chair's sensor at F's origin looking ahead; a cabinet face 0.40 m in front of it returns
+  // only where it lies farther than the 0.35 m minimum range; where it stops, nothing beyond it.
+  Scene s;
+  s.fused.sensor_origins_vehicle_m = {Eigen::Vector3d::Zero()};
+  s.fused.sensor_axes_vehicle = {Eigen::Vector3d::UnitX()};
+  s.fused.sensor_min_range_m = {0.35};
+  s.gap.left_m = {0.40, 0.45};
+  s.gap.right_m = {0.40, -0.45};
+  s.gap.left_wall_dir = {0.0, 1.0};
+  stand(s.fused, s.gap.left_column, 0.40f);
+  stand(s.fused, s.gap.right_column, 0.40f);
+  EXPECT_EQ(s.validate(), DoorRejection::kUnseenEdge);
+  // Through a doorway the columns inside a jamb see the room beyond.
+  for (int u = s.gap.left_column + 1; u <= s.gap.left_column + 3; ++u) stand(s.fused, u, 3.5f);
+  for (int u = s.gap.right_column - 3; u < s.gap.right_column; ++u) stand(s.fused, u, 3.5f);
+  EXPECT_EQ(s.validate(), DoorRejection::kNone);
+  // Or the same jambs 0.6 m out, well past the minimum range: seen edges, room or not.
+  Scene far;
+  far.fused.sensor_origins_vehicle_m = s.fused.sensor_origins_vehicle_m;
+  far.fused.sensor_axes_vehicle = s.fused.sensor_axes_vehicle;
+  far.fused.sensor_min_range_m = s.fused.sensor_min_range_m;
+  far.gap.left_m = {0.60, 0.45};
+  far.gap.right_m = {0.60, -0.45};
+  far.gap.left_wall_dir = {0.0, 1.0};
+  stand(far.fused, far.gap.left_column, 0.60f);
+  EXPECT_EQ(far.validate(), DoorRejection::kNone);
 }
 
 }  // namespace
