@@ -278,6 +278,10 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       Jamb j{peak_u, edge_u, Eigen::Vector2d(xs[xs.size() / 5], edge_y), false};
       j.confirmed = confirmed(Eigen::Vector2d(edge_x, edge_y)) || confirmed(j.xy);
       if (peak < p.min_edge_height_m && !j.confirmed) continue;
+      // A jamb is the edge of a surface: its column holds one. Flying pixels beside a jamb (depths
+      // mixed between it and what lies past it) step to nothing on either side, and their edge sums
+      // pass the threshold though they are too few to be a surface.
+      if (!cols[static_cast<std::size_t>(peak_u)].valid) continue;
       found.push_back(j);
     }
     return found;

@@ -13,6 +13,7 @@
 #include "stack/perception/door_validation.h"
 #include "stack/perception/feature_detector.h"
 #include "stack/perception/warp_fuse.h"
+#include "worlds/generator.h"
 #include "worlds/world_geometry.h"
 #include "tests/support/sim_fixtures.h"
 
@@ -80,6 +81,21 @@ TEST(FeatureDetector, FindsTheJambsOfADoorwayWithItsWidthAndCentre) {
     EXPECT_GT(seen.features.left_edge_m[static_cast<std::size_t>(gap->left_column)], 0.0);
     EXPECT_GT(seen.features.right_edge_m[static_cast<std::size_t>(gap->right_column)], 0.0);
   }
+}
+
+TEST(FeatureDetector, FlyingPixelsAtAJambAreNoOtherJamb) {
+  // paper_00083 of seed 11, a doorway without a leaf, from its start pose (2.7 m out, 8 deg off),
+  // missed by eval-detection. Beside the left jamb the sensors return a scatter of depths mixed
+  // between the jamb and the room past the 4 m range; nothing is seen on either side of them, so
+  // their eq. (4) sums made a right jamb 0.22 m from the left one, and it closed the opening. A
+  // jamb's column now holds a surface.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 83);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s);
+  ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05);
 }
 
 TEST(FeatureDetector, HarrisCornersOfTheGroundHistogramLieAtTheJambs) {
