@@ -100,9 +100,9 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
   for (std::size_t k = 0; k < params.luts.size() && k < chair.sensors.size(); ++k) {
     if (params.luts[k]) fuse.set_lut(k, &*params.luts[k]);
   }
-  const HistogramParams hp;
+  const HistogramParams& hp = params.histogram;
   FeatureDetector features;
-  const DoorValidationParams vp;
+  const DoorValidationParams& vp = params.validation;
   FusedDepth fused;
   std::vector<ColumnBoundary> columns;
   for (const worlds::Scenario& s : scenarios) {
@@ -146,7 +146,7 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
       r.distance_m = (true_centre - T2.translation_m).norm();
       r.relative_yaw_rad = wrap_angle(-T2.yaw_rad);  // the true normal is world +x
       r.in_range = r.distance_m >= params.min_distance_m && r.distance_m <= params.max_distance_m &&
-                   std::abs(r.relative_yaw_rad) <= DoorValidationParams{}.max_yaw_rad;
+                   std::abs(r.relative_yaw_rad) <= DoorValidationParams{}.max_yaw_rad;  // the goal's +-45 deg, whatever the config
       // Visible: each jamb edge, and the wall beside it, seen by some sensor over most of its height.
       if (!g.clear_opening.empty()) {
         const AxisBox2 b = g.clear_opening.bounds();

@@ -11,6 +11,8 @@
 #include "sim/sensor/structured_light_model.h"
 #include "stack/core/chair_model.h"
 #include "stack/perception/depth_lut.h"
+#include "stack/perception/door_validation.h"
+#include "stack/perception/occupancy_histogram.h"
 #include "worlds/scenario.h"
 
 namespace copilot::sim {
@@ -23,6 +25,8 @@ const char* name(Detector d);
 
 struct EvalDetectionParams {
   Detector detector{Detector::kHistogram};
+  HistogramParams histogram;       // the stack's sections `histogram` and `validation` (copilot --config)
+  DoorValidationParams validation;
   std::vector<double> approach_fractions{1.0, 0.7, 0.45};  // poses: the start pose scaled towards the door
   double min_distance_m{1.0};  // poses whose door distance lies in [min, max] count towards recall
   double max_distance_m{3.0};

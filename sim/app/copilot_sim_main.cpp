@@ -239,8 +239,13 @@ int cmd_wall_capture(const std::string& sensor_name, const std::vector<double>& 
 
 int cmd_eval_detection(const std::string& dir, const std::string& detector, const std::string& json_path,
                        const std::string& pictures_dir, const std::string& urdf, const sim::StructuredLightParams& params,
-                       double wall_beside_m, const std::string& calibration) {
+                       double wall_beside_m, const std::string& calibration, const std::string& stack_config) {
   sim::EvalDetectionParams ep;
+  if (!stack_config.empty()) {
+    const CopilotConfig c = load_copilot_config(stack_config);
+    ep.histogram = c.histogram;
+    ep.validation = c.validation;
+  }
   ep.wall_beside_m = wall_beside_m;
   ep.detector = sim::parse_detector(detector, "--detector");
   if (!pictures_dir.empty()) {
@@ -262,9 +267,10 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
   if (calibration == "sim") ep.luts = sim::calibrate_simulated_chair(chair, params);
   const auto results = sim::evaluate_detection(scenarios, chair, ep);
   const sim::EvalSummary s = sim::summarize(results);
-  std::printf("%zu scenarios from %s, %d poses, detector %s, sensor %s (%s)\n", scenarios.size(), dir.c_str(), s.poses,
-              sim::name(ep.detector), params.preset.c_str(),
-              ep.luts.empty() ? "raw depth" : "units calibrated on the simulated rig");
+  std::printf("%zu scenarios from %s, %d poses, detector %s, sensor %s (%s), stack parameters %s\n", scenarios.size(),
+              dir.c_str(), s.poses, sim::name(ep.detector), params.preset.c_str(),
+              ep.luts.empty() ? "raw depth" : "units calibrated on the simulated rig",
+              stack_config.empty() ? "built in" : stack_config.c_str());
   std::printf("  recall, door in view at %.0f-%.0f m: %d / %d = %.1f %%\n", ep.min_distance_m, ep.max_distance_m, s.true_positives,
               s.positives_in_range, 100.0 * s.recall());
   std::printf("    (in view: both jamb edges and %.0f cm of wall beside each, --wall-beside)\n", 100.0 * ep.wall_beside_m);
@@ -411,6 +417,9 @@ int main(int argc, char** argv) {
   eval->add_option("--calibration", calibration, "the perception's depth LUTs: sim (calibrate each simulated unit on the rig first) or none (raw depth)")
       ->capture_default_str()->check(CLI::IsMember({"sim", "none"}));
   eval->add_option("--urdf", urdf, "chair URDF")->capture_default_str()->check(CLI::ExistingFile);
+  std::string eval_config;
+  eval->add_option("--config", eval_config, "stack parameters (copilot --config): its histogram and validation sections score in place of the built-in defaults")
+      ->check(CLI::ExistingFile);
 
   std::string stack_config;
   auto* run = app.add_subcommand("run", "one closed-loop episode: the stack drives the simulated chair, a simulated user on the bus");
@@ -442,7 +451,7 @@ int main(int argc, char** argv) {
     if (*draw) return cmd_draw(scenario, png, urdf, px_per_m);
     if (*drive) return cmd_drive(scenario, script, urdf, record, duration);
     if (*eval) return cmd_eval_detection(scenarios_dir, detector, json_path, pictures_dir, urdf, sensor_params(preset, "", ""), wall_beside_m,
-                                          calibration);
+                                          calibration, eval_config);
     if (*render) return cmd_render(scenario, sensor, time_s, out_dir, urdf, sensor_params(preset, sensor_config, distortion), frame);
     if (*wall) {
       return cmd_wall_capture(sensor, depths, tilt_deg, frames, out_dir, urdf, sensor_params(preset, sensor_config, distortion),

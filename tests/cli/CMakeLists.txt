@@ -94,6 +94,16 @@ set_tests_properties(cli.sim_eval_detection PROPERTIES DEPENDS cli.sim_eval_dete
 add_test(NAME cli.sim_eval_detection_features COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector features)
 set_tests_properties(cli.sim_eval_detection_features PROPERTIES DEPENDS cli.sim_eval_detection_generate
   PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector features.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+")
+# --config: the stack's histogram and validation sections score in place of the defaults. With no
+# width an ADA door can have, nothing is found; a mistyped key is named with its file and line.
+file(WRITE ${OUT}/eval_none_wide.yaml "validation:\n  min_width_m: 1.7\n  max_width_m: 1.8\n")
+add_test(NAME cli.sim_eval_detection_config COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --calibration none --config ${OUT}/eval_none_wide.yaml)
+set_tests_properties(cli.sim_eval_detection_config PROPERTIES DEPENDS cli.sim_eval_detection_generate
+  PASS_REGULAR_EXPRESSION "stack parameters .*eval_none_wide\\.yaml.*recall, door in view at 1-3 m: 0 / [1-9]")
+file(WRITE ${OUT}/eval_bad_key.yaml "validation:\n  min_widht_m: 0.8\n")
+add_test(NAME cli.sim_eval_detection_bad_config COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --config ${OUT}/eval_bad_key.yaml)
+set_tests_properties(cli.sim_eval_detection_bad_config PROPERTIES DEPENDS cli.sim_eval_detection_generate
+  PASS_REGULAR_EXPRESSION "eval_bad_key\\.yaml:2.*min_widht_m")
 add_test(NAME cli.sim_eval_detection_bad_detector COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector hough)
 set_tests_properties(cli.sim_eval_detection_bad_detector PROPERTIES DEPENDS cli.sim_eval_detection_generate
   PASS_REGULAR_EXPRESSION "--detector 'hough': expected 'histogram' or 'features'")
