@@ -61,16 +61,19 @@ bool SimulatedUser::way_clear(const Transform2<frame::World, frame::Vehicle>& po
   const int steps = static_cast<int>(std::ceil(d.norm() / 0.05));
   for (int i = 1; i <= steps; ++i) {
     const Eigen::Vector2d at = pose.translation_m + (static_cast<double>(i) / steps) * d;
-    const Polygon2 fp = footprint_at(chair_footprint_, at.x(), at.y(), yaw);
-    if (std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Polygon2& o) { return fp.intersects(o); })) return false;
+    if (touches(at.x(), at.y(), yaw)) return false;
   }
   return true;
 }
 
-bool SimulatedUser::turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const {
+bool SimulatedUser::touches(double x, double y, double yaw_rad) const {
   if (obstacles_.empty() || chair_footprint_.empty()) return false;
-  const Polygon2 fp = footprint_at(chair_footprint_, pose.x(), pose.y(), pose.yaw_rad + dyaw);
+  const Polygon2 fp = footprint_at(chair_footprint_, x, y, yaw_rad);
   return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Polygon2& o) { return fp.intersects(o); });
+}
+
+bool SimulatedUser::turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const {
+  return touches(pose.x(), pose.y(), pose.yaw_rad + dyaw);
 }
 
 void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus,

@@ -76,6 +76,8 @@ class SimulatedUser {
   // Whether the chair can turn on the spot to face `to` (world) and drive straight there without
   // touching an obstacle it sees.
   bool way_clear(const Transform2<frame::World, frame::Vehicle>& pose, const Eigen::Vector2d& to) const;
+  // Whether the chair's footprint at (x, y, yaw) (world) touches an obstacle it sees.
+  bool touches(double x, double y, double yaw_rad) const;
   // Whether the chair's footprint, turned on the spot by dyaw, touches an obstacle.
   bool turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const;
   std::vector<Polygon2> obstacles_;

@@ -1,6 +1,7 @@
 #include "stack/perception/door_validation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -58,22 +59,26 @@ bool walls_beside(const DoorwayGap& g, const Eigen::Vector2d& normal, int width_
 // boundary stops there, with nothing seen past it, and no edge of the world. A jamb that lies at
 // a sensor's minimum range with nothing farther seen in the columns just inside it is such an end.
 bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p) {
-  // The sensor that saw most of column u (the fused image keeps each pixel's nearer point).
-  const auto seen_by = [&](int u) {
-    std::vector<int> votes(d.sensor_origins_vehicle_m.size(), 0);
-    for (int v = 0; v < d.height && u >= 0 && u < d.width; ++v) {
-      const auto i = static_cast<std::size_t>(v * d.width + u);
-      if (d.x_m[i] > 0.0f && i < d.sensor.size() && d.sensor[i] < votes.size()) ++votes[d.sensor[i]];
-    }
-    return votes.empty() ? std::size_t{0} : static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
-  };
-  const auto at_min_range = [&](const Eigen::Vector2d& jamb_F, int column) {
-    const std::size_t k = seen_by(column);
-    if (k >= d.sensor_origins_vehicle_m.size() || k >= d.sensor_axes_vehicle.size() || k >= d.sensor_min_range_m.size())
-      return false;
+  const std::size_t sensors =
+      std::min({d.sensor_origins_vehicle_m.size(), d.sensor_axes_vehicle.size(), d.sensor_min_range_m.size()});
+  const auto at_min_range_of = [&](const Eigen::Vector2d& jamb_F, std::size_t k) {
     const Eigen::Vector2d jamb = jamb_F + d.origin_vehicle_m.head<2>();
     const double z = (jamb - d.sensor_origins_vehicle_m[k].head<2>()).dot(d.sensor_axes_vehicle[k].head<2>());
     return z > 0.0 && z < d.sensor_min_range_m[k] + p.unseen_edge_margin_m;
+  };
+  // At the minimum range of the sensor that saw most of its column (the fused image keeps each
+  // pixel's nearer point). Most jambs are far from every sensor's: their columns are not read.
+  const auto at_min_range = [&](const Eigen::Vector2d& jamb_F, int u) {
+    bool near = false;
+    for (std::size_t k = 0; k < sensors; ++k) near = near || at_min_range_of(jamb_F, k);
+    if (!near || u < 0 || u >= d.width) return false;
+    std::array<int, 256> votes{};  // FusedDepth::sensor is one byte per pixel
+    for (int v = 0; v < d.height; ++v) {
+      const auto i = static_cast<std::size_t>(v * d.width + u);
+      if (d.x_m[i] > 0.0f && i < d.sensor.size()) ++votes[d.sensor[i]];
+    }
+    const auto k = static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+    return k < sensors && at_min_range_of(jamb_F, k);
   };
   // Columns [from, to) of I_D return nothing beyond the jamb (at forward distance x).
   const auto nothing_past = [&](int from, int to, double x) {

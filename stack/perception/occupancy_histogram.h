@@ -41,7 +41,7 @@ struct HistogramParams {
   double depth_tolerance_k{0.02};  // ... plus this fraction of the median
   double min_height_m{0.5};        // accumulated height that makes a column an obstacle boundary ...
   double min_visible_fraction{0.3};  // ... or this share of the floor-to-ceiling band I_D sees at that depth,
-                                     // if less (near the chair the view shows less than min_height_m of a wall)
+                                    // if less (near the chair the view shows less than min_height_m of a wall)
   double max_range_m{4.5};         // farther returns are ignored
   double jump_m{0.35};             // depth step from a jamb into the opening
   int jamb_skip_columns{0};        // columns next to an opening left out when placing the jamb
