@@ -24,6 +24,7 @@ planner:
   v_samples: 20               # 20 x 21 = 420 trajectories per cycle
   w_samples: 21
   horizon_s: 2.0
+  spot_turn_gain_rad: 0.05    # from standstill, turns on the spot that face the way on by this much more (0: forward arcs only)
 
 velocity:
   acc_mps2: 0.6               # comfort limits on the body velocity

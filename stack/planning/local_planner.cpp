@@ -30,6 +30,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.field("lookahead_per_offset", p.lookahead_per_offset);
   r.field("c_max", p.c_max);
   r.field("escape_gain_m", p.escape_gain_m);
+  r.field("spot_turn_gain_rad", p.spot_turn_gain_rad);
   r.ensure(p.v_min_mps >= 0.0 && p.v_max_mps >= p.v_min_mps, "v_max_mps", "need 0 <= v_min_mps <= v_max_mps");
   r.ensure(p.w_max_rps >= 0.0, "w_max_rps", "must not be negative");
   r.ensure(p.acc_mps2 > 0.0 && p.acc_rps2 > 0.0 && p.period_s > 0.0, "acc_mps2", "acc_mps2, acc_rps2 and period_s must be positive");
@@ -39,6 +40,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.ensure(p.lookahead_m > 0.0, "lookahead_m", "must be positive");
   r.ensure(p.goal_margin_m >= 0.0, "goal_margin_m", "must not be negative");
   r.ensure(p.escape_gain_m >= 0.0, "escape_gain_m", "must not be negative");
+  r.ensure(p.spot_turn_gain_rad >= 0.0, "spot_turn_gain_rad", "must not be negative");
   r.ensure(p.check_spacing_m > 0.0 && p.check_angle_rad > 0.0, "check_spacing_m", "check_spacing_m and check_angle_rad must be positive");
 }
 
@@ -83,84 +85,101 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
   VelocityCommand best_cmd;
+  // The heading error to the carrot at the end of a trajectory ending at e with heading yaw.
+  const auto heading_error = [&](const Eigen::Vector2d& e, double yaw) {
+    // The carrot runs ahead on the centreline, farther when the chair is far off it, so
+    // that it joins the centreline at a shallow angle well before the door.
+    const double ahead = std::max(p.lookahead_m, p.lookahead_per_offset * std::abs(path.lateral_m(e)));
+    const Eigen::Vector2d to_carrot = path.centre_m + (path.past_sill_m(e) + ahead) * path.normal - e;
+    return std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - yaw));
+  };
+  // A spot turn must end at least spot_turn_gain_rad nearer the carrot's bearing than this.
+  const double spot_turn_limit = heading_error(pose.translation_m, pose.yaw_rad) - p.spot_turn_gain_rad;
   // Each trajectory's end terms first (cheap), then its footprint checks only if it can still
   // beat the best so far: C_obst >= 0 only adds, so this prunes without changing the choice.
   std::vector<Transform2<frame::Odom, frame::Vehicle>> poses(static_cast<std::size_t>(max_steps));
+  const auto consider = [&](double v, double w, bool spot_turn) {
+    ++best.evaluated;
+    Transform2<frame::Odom, frame::Vehicle> q = pose;
+    const double horizon = horizon_for(v);
+    const int steps = steps_for(v, w, horizon);
+    const double dt = horizon / steps;
+    for (int k = 0; k < steps; ++k) {
+      advance(q, v, w, dt);
+      poses[static_cast<std::size_t>(k)] = q;
+    }
+    const Eigen::Vector2d e = q.translation_m;
+    const double remaining = path.remaining_m(e);
+    const double lateral = path.lateral_m(e);
+    const double heading_err = heading_error(e, q.yaw_rad);
+    if (spot_turn && heading_err > spot_turn_limit) {
+      ++best.discarded;  // no progress: not a move at all
+      return;
+    }
+    const auto total = [&](double c_obst) {
+      return p.w_obst * c_obst + p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral) + p.w_heading * heading_err;
+    };
+    if (total(0.0) >= best.cost) {
+      ++best.pruned;
+      return;
+    }
+    double c_obst = 0.0;
+    bool discarded = false, pruned = false;
+    if (escaping) {
+      c_obst = p.c_max;
+      if (total(c_obst) >= best.cost) {
+        ++best.pruned;
+        return;
+      }
+      // Checked every centimetre of travel and every 0.01 rad of turn: this close to an
+      // obstacle, the 5 cm / 0.08 rad spacing of the ordinary checks could step over a cell.
+      const int fine = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(v) * horizon / 0.01, std::abs(w) * horizon / 0.01))));
+      Transform2<frame::Odom, frame::Vehicle> f = pose;
+      const double fdt = horizon / fine;
+      for (int k = 0; k < fine && !discarded; ++k) {
+        advance(f, v, w, fdt);
+        const double d = costmap.footprint_clearance_m(f);
+        discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m);
+      }
+    } else {
+      for (int k = 0; k < steps; ++k) {
+        c_obst = std::max(c_obst, costmap.footprint_cost(poses[static_cast<std::size_t>(k)]));
+        if (c_obst > p.c_max) {
+          discarded = true;
+          break;
+        }
+        if (total(c_obst) >= best.cost) {
+          pruned = true;
+          break;
+        }
+      }
+    }
+    if (discarded) {
+      ++best.discarded;
+      return;
+    }
+    if (pruned) {
+      ++best.pruned;
+      return;
+    }
+    const double c = total(c_obst);
+    if (c < best.cost) {
+      best.cost = c;
+      best.obstacle_cost = c_obst;
+      best_cmd = {v, w};
+      best.valid = true;
+    }
+  };
   for (int iv = 0; iv < p.v_samples; ++iv) {
     const double v = sample(v_lo, v_hi, iv, p.v_samples);
+    for (int iw = 0; iw < p.w_samples; ++iw) consider(v, sample(w_lo, w_hi, iw, p.w_samples), false);
+  }
+  // Turns on the spot, when the chair can stop within the period (and the samples above do not
+  // already hold v = 0).
+  if (p.spot_turn_gain_rad > 0.0 && v_lo > 0.0 && std::abs(current.v_mps) <= p.acc_mps2 * p.period_s + 1e-9) {
     for (int iw = 0; iw < p.w_samples; ++iw) {
       const double w = sample(w_lo, w_hi, iw, p.w_samples);
-      ++best.evaluated;
-      Transform2<frame::Odom, frame::Vehicle> q = pose;
-      const double horizon = horizon_for(v);
-      const int steps = steps_for(v, w, horizon);
-      const double dt = horizon / steps;
-      for (int k = 0; k < steps; ++k) {
-        advance(q, v, w, dt);
-        poses[static_cast<std::size_t>(k)] = q;
-      }
-      const Eigen::Vector2d e = q.translation_m;
-      const double remaining = path.remaining_m(e);
-      const double lateral = path.lateral_m(e);
-      // The carrot runs ahead on the centreline, farther when the chair is far off it, so
-      // that it joins the centreline at a shallow angle well before the door.
-      const double ahead = std::max(p.lookahead_m, p.lookahead_per_offset * std::abs(lateral));
-      const Eigen::Vector2d carrot = path.centre_m + (path.past_sill_m(e) + ahead) * path.normal;
-      const Eigen::Vector2d to_carrot = carrot - e;
-      const double heading_err = std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - q.yaw_rad));
-      const auto total = [&](double c_obst) {
-        return p.w_obst * c_obst + p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral) + p.w_heading * heading_err;
-      };
-      if (total(0.0) >= best.cost) {
-        ++best.pruned;
-        continue;
-      }
-      double c_obst = 0.0;
-      bool discarded = false, pruned = false;
-      if (escaping) {
-        c_obst = p.c_max;
-        if (total(c_obst) >= best.cost) {
-          ++best.pruned;
-          continue;
-        }
-        // Checked every centimetre of travel and every 0.01 rad of turn: this close to an
-        // obstacle, the 5 cm / 0.08 rad spacing of the ordinary checks could step over a cell.
-        const int fine = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(v) * horizon / 0.01, std::abs(w) * horizon / 0.01))));
-        Transform2<frame::Odom, frame::Vehicle> f = pose;
-        const double fdt = horizon / fine;
-        for (int k = 0; k < fine && !discarded; ++k) {
-          advance(f, v, w, fdt);
-          const double d = costmap.footprint_clearance_m(f);
-          discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m);
-        }
-      } else {
-        for (int k = 0; k < steps; ++k) {
-          c_obst = std::max(c_obst, costmap.footprint_cost(poses[static_cast<std::size_t>(k)]));
-          if (c_obst > p.c_max) {
-            discarded = true;
-            break;
-          }
-          if (total(c_obst) >= best.cost) {
-            pruned = true;
-            break;
-          }
-        }
-      }
-      if (discarded) {
-        ++best.discarded;
-        continue;
-      }
-      if (pruned) {
-        ++best.pruned;
-        continue;
-      }
-      const double c = total(c_obst);
-      if (c < best.cost) {
-        best.cost = c;
-        best.obstacle_cost = c_obst;
-        best_cmd = {v, w};
-        best.valid = true;
-      }
+      if (std::abs(w) > 1e-6) consider(0.0, w, true);
     }
   }
   if (!best.valid) return best;

@@ -4,7 +4,8 @@
 // forward-simulated with the chair's polygon footprint over a horizon and
 // scored C = C_obst + C_goal + C_path (eq. 6); trajectories whose obstacle cost
 // passes C_max (a footprint touching an obstacle) are discarded; the cheapest
-// one is issued. None left: stop.
+// one is issued. None left: stop. From standstill it may also turn on the spot
+// towards the centreline (spot_turn_gain_rad).
 
 #include <vector>
 
@@ -43,6 +44,13 @@ struct LocalPlannerParams {
   // from it are admissible (C_obst = c_max): the chair eases out of the corner it is in instead
   // of stopping for good. 0 turns this off.
   double escape_gain_m{0.01};
+  // Turns on the spot (v = 0, each w of the window), sampled only when the chair is slow enough
+  // to stop within one period: one is admissible only if its end heading is at least this much
+  // nearer the way to the carrot than the chair's heading now, so the chair never turns on the
+  // spot without progress (and never dithers in place). Beside a leaf's end, where every arc at
+  // v_min_mps swings the nose into it, the chair turns towards the centreline first. 0: no
+  // turns on the spot (the paper's forward-only samples).
+  double spot_turn_gain_rad{0.05};
 };
 void load(ParamReader& r, LocalPlannerParams& p);
 

@@ -44,6 +44,7 @@ struct Outcome {
   bool stuck{false};
   double min_clearance_m{1e9};
   double time_s{0.0};
+  int spot_turns{0};
 };
 
 // Closed loop on a kinematic unicycle: the planner's command applied for one period, again and again.
@@ -67,6 +68,7 @@ Outcome drive(const Pose& start, const RollingCostmap& map, const Wall& wall, co
     }
     EXPECT_GE(r.evaluated, 400);
     cur = r.command;
+    if (cur.v_mps == 0.0) ++o.spot_turns;
     for (int s = 0; s < 10; ++s) {  // 10 ms steps of the same arc
       const double mid = q.yaw_rad + 0.5 * cur.w_rps * 0.01;
       q.translation_m += cur.v_mps * 0.01 * Eigen::Vector2d(std::cos(mid), std::sin(mid));
@@ -197,6 +199,48 @@ TEST(DoorPath, CentrelineAndGoalOneChairLengthPastTheSill) {
   EXPECT_NEAR(path.past_sill_m({1.5, 0.0}), -2.0, 1e-12);
   EXPECT_LE(path.start_m.y(), 0.0);                       // starts behind the chair
   EXPECT_NEAR((path.points.back() - path.goal_m).norm(), 0.0, 1e-12);
+}
+
+// paper_00164 of seed 2 and others: the user stopped beside the free end of a leaf swung
+// towards the chair, off the centreline and turned away from it. Every forward arc (v >= 0.1 m/s,
+// |w| <= 0.3 rad/s: a 0.33 m radius at the least) swings the chair's nose into the leaf; turned
+// on the spot towards the centreline first, it goes through. It never turns on the spot without
+// coming nearer the way to the carrot: StopsWhenTheOpeningIsBlocked stops, it does not dither.
+TEST(LocalPlanner, TurnsOnTheSpotBesideALeafsEndWhereEveryArcWouldTouchIt) {
+  RollingCostmap map({}, chair_footprint());
+  Wall wall;
+  wall.parts.push_back(Polygon2::rectangle({-0.80, -0.455}, {0.0, -0.41}));  // the leaf, hinged at the right jamb
+  wall.draw(map);
+  const Pose start(-1.5, -0.2, -20.0 * std::numbers::pi / 180.0);
+  ASSERT_FALSE(map.footprint_collides(start));
+
+  const Outcome o = drive(start, map, wall, LocalPlanner{});
+  EXPECT_TRUE(o.reached) << (o.stuck ? "no admissible trajectory" : "timed out");
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.min_clearance_m, 0.0);
+  EXPECT_GT(o.spot_turns, 0);
+
+  LocalPlannerParams forward_only;
+  forward_only.spot_turn_gain_rad = 0.0;
+  const Outcome f = drive(start, map, wall, LocalPlanner{forward_only});
+  EXPECT_TRUE(f.stuck);
+  EXPECT_EQ(f.spot_turns, 0);
+}
+
+// Turns on the spot only from standstill: at 0.2 m/s the chair cannot stop within one period.
+TEST(LocalPlanner, TurnsOnTheSpotOnlyWhenItCanStopWithinOnePeriod) {
+  RollingCostmap map({}, chair_footprint());
+  map.refresh();
+  const DoorPath path = make_door_path({3.0, 0.0}, 0.0, 0.9, {0.0, 2.0}, {});
+  const Pose facing_away(0.0, 2.0, std::numbers::pi / 2);
+  const LocalPlannerParams p;
+  const PlanResult moving = LocalPlanner{}.plan(map, path, facing_away, {0.2, 0.0});
+  EXPECT_EQ(moving.evaluated, p.v_samples * p.w_samples);
+  const PlanResult still = LocalPlanner{}.plan(map, path, facing_away, {});
+  EXPECT_GT(still.evaluated, p.v_samples * p.w_samples);
+  ASSERT_TRUE(still.valid);
+  EXPECT_EQ(still.command.v_mps, 0.0);  // facing away from the door: the turn on the spot wins
+  EXPECT_LT(still.command.w_rps, 0.0);  // towards it, clockwise
 }
 
 }  // namespace
