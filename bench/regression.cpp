@@ -129,6 +129,10 @@ Summary summarize(const std::vector<nlohmann::json>& results) {
       ++s.lined_up;
       if (o == static_cast<int>(sim::Outcome::kSuccess)) ++s.lined_up_successes;
     }
+    if (r.value("backed_off", 0) > 0) {
+      ++s.backed_off;
+      if (o == static_cast<int>(sim::Outcome::kSuccess)) ++s.backed_off_successes;
+    }
     if (!r.value("passable", true)) {
       ++s.impassable;
       if (r.value("offered", false)) ++s.impassable_offered;
@@ -168,6 +172,8 @@ nlohmann::json to_json(const Summary& s) {
   j["impassable_offered"] = s.impassable_offered;
   j["lined_up"] = s.lined_up;
   j["lined_up_successes"] = s.lined_up_successes;
+  j["backed_off"] = s.backed_off;
+  j["backed_off_successes"] = s.backed_off_successes;
   j["median_detection_distance_m"] = s.median_detection_distance_m;
   j["median_time_to_traverse_s"] = s.median_time_to_traverse_s;
   j["median_min_clearance_m"] = s.median_min_clearance_m;
@@ -211,6 +217,7 @@ void print_summary(const Summary& s, const std::string& title) {
   std::printf("  collisions         %d (pedestrians touched: %d)\n", s.collisions, s.pedestrian_contacts);
   if (s.impassable) std::printf("  impassable gaps    %d, door icon offered on %d\n", s.impassable, s.impassable_offered);
   if (s.lined_up) std::printf("  lined up           %d (no icon where the user waited; %d of those episodes succeeded)\n", s.lined_up, s.lined_up_successes);
+  if (s.backed_off) std::printf("  backed off         %d (the chair stuck, the user backed it off and tried again; %d of those succeeded)\n", s.backed_off, s.backed_off_successes);
   std::printf("  median             detection at %.2f m, traversal %.1f s, clearance %.1f cm\n", s.median_detection_distance_m,
               s.median_time_to_traverse_s, 100.0 * s.median_min_clearance_m);
   const double cpu = s.depth_s + s.stack_s + s.physics_s + s.other_s;

@@ -57,6 +57,8 @@ struct Summary {
   int impassable_offered{0};          // ... where the door icon was offered anyway
   int lined_up{0};                    // episodes where the user, shown no icon, drove to line up with the door
   int lined_up_successes{0};          // ... and then went through
+  int backed_off{0};                  // episodes where the user backed the stuck chair off to try again
+  int backed_off_successes{0};        // ... and then went through
   double median_detection_distance_m{0.0};
   double median_time_to_traverse_s{0.0};
   double median_min_clearance_m{0.0};

@@ -169,6 +169,10 @@ void write_report_html(const std::string& path, const std::string& title, const 
     h << "<tr><th>lined up (no icon where the user waited)</th><td>" << s.lined_up << ", " << s.lined_up_successes
       << " of them successes</td></tr>";
   }
+  if (s.backed_off) {
+    h << "<tr><th>backed off (the chair stuck, the user backed it off)</th><td>" << s.backed_off << ", " << s.backed_off_successes
+      << " of them successes</td></tr>";
+  }
   h << "<tr><th>median detection distance</th><td>" << num(s.median_detection_distance_m, 2) + " m" << "</td></tr>";
   h << "<tr><th>median traversal time</th><td>" << num(s.median_time_to_traverse_s, 1) + " s" << "</td></tr>";
   h << "<tr><th>median clearance to the frame</th><td>" << num(100 * s.median_min_clearance_m, 1) + " cm" << "</td></tr>";

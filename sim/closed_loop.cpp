@@ -402,6 +402,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   }
   r.wall_time_s = seconds(Clock::now() - wall_start);
   r.lined_up = user.lined_up();
+  r.backed_off = user.back_offs();
   if (record) {
     std::ofstream csv(params.record_dir + "/trajectory.csv");
     write_trajectory_csv(csv, r.trajectory);
@@ -429,12 +430,12 @@ std::string to_json(const EpisodeResult& r) {
   std::snprintf(buf, sizeof buf,
                 "{\"scenario\":%s,\"seed\":%llu,\"passable\":%s,\"clear_width_m\":%.4f,\"start_x_m\":%.3f,\"start_y_m\":%.3f,"
                 "\"start_yaw_deg\":%.1f,\"user\":%s,\"outcome\":\"%s\",\"detail\":%s,\"sim_time_s\":%.3f,\"wall_time_s\":%.3f,"
-                "\"offered\":%s,\"lined_up\":%s,\"detection_distance_m\":%.3f,\"time_to_traverse_s\":%.3f,\"path_length_m\":%.3f,"
+                "\"offered\":%s,\"lined_up\":%s,\"backed_off\":%d,\"detection_distance_m\":%.3f,\"time_to_traverse_s\":%.3f,\"path_length_m\":%.3f,"
                 "\"min_clearance_m\":%.4f,\"door_x_m\":%.3f,\"door_y_m\":%.3f,\"door_width_m\":%.3f,\"peak_lateral_acc_mps2\":%.3f,\"contacts\":%d,\"pedestrian_contact\":%s,"
                 "\"times\":{\"depth_s\":%.3f,\"stack_s\":%.3f,\"physics_s\":%.3f,\"other_s\":%.3f}}",
                 json_string(r.scenario).c_str(), static_cast<unsigned long long>(r.seed), r.passable ? "true" : "false",
                 r.clear_width_m, r.start_x_m, r.start_y_m, r.start_yaw_deg, json_string(r.user_profile).c_str(), name(r.outcome),
-                json_string(r.detail).c_str(), r.sim_time_s, r.wall_time_s, r.offered ? "true" : "false", r.lined_up ? "true" : "false", r.detection_distance_m,
+                json_string(r.detail).c_str(), r.sim_time_s, r.wall_time_s, r.offered ? "true" : "false", r.lined_up ? "true" : "false", r.backed_off, r.detection_distance_m,
                 r.time_to_traverse_s, r.path_length_m, r.min_clearance_m, r.door_x_m, r.door_y_m, r.door_width_m, r.peak_lateral_acc_mps2, r.contacts,
                 r.pedestrian_contact ? "true" : "false", r.times.depth_s, r.times.stack_s, r.times.physics_s, r.times.other_s);
   return buf;

@@ -77,6 +77,7 @@ struct EpisodeResult {
   double wall_time_s{0.0};
   bool offered{false};             // the door icon was shown at some point
   bool lined_up{false};            // no icon while it waited, the user drove to line up with the door
+  int backed_off{0};               // times the user backed the stuck chair off to try again
   double detection_distance_m{-1.0};  // chair to the true door centre when the icon first showed
   double time_to_traverse_s{-1.0}; // first press to DONE
   double path_length_m{0.0};

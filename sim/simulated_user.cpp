@@ -25,6 +25,32 @@ bool SimulatedUser::someone_ahead(const Transform2<frame::World, frame::Vehicle>
   });
 }
 
+bool SimulatedUser::someone_behind(const Transform2<frame::World, frame::Vehicle>& pose,
+                                   const std::vector<Eigen::Vector2d>& pedestrians) const {
+  const Transform2<frame::World, frame::Vehicle> turned(pose.x(), pose.y(), pose.yaw_rad + std::numbers::pi);
+  return someone_ahead(turned, pedestrians);
+}
+
+bool SimulatedUser::room_behind(const Transform2<frame::World, frame::Vehicle>& pose,
+                                const std::vector<Eigen::Vector2d>& pedestrians) const {
+  constexpr double kStep_m = 0.1;
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  return !touches(pose.x() - kStep_m * c, pose.y() - kStep_m * s, pose.yaw_rad) && !someone_behind(pose, pedestrians);
+}
+
+bool SimulatedUser::start_back_off(double t, const Transform2<frame::World, frame::Vehicle>& pose,
+                                   const std::vector<Eigen::Vector2d>& pedestrians, bool then_line_up) {
+  if (user_.profile == worlds::UserProfile::kHeadArray || back_offs_ >= p_.max_back_offs || !room_behind(pose, pedestrians)) {
+    return false;
+  }
+  backing_off_ = true;
+  line_up_after_back_off_ = then_line_up;
+  back_off_since_s_ = t;
+  back_off_from_ = pose.translation_m;
+  ++back_offs_;
+  return true;
+}
+
 void SimulatedUser::set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint) {
   obstacles_ = std::move(obstacles_world);
   chair_footprint_ = chair_footprint;
@@ -108,7 +134,31 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
     jx = 0.6;
     jy = 0.3;
     overrode_ = true;
-  } else if (!aided && !gave_up_ && !overrode_) {
+  } else if (!aided && !gave_up_ && !overrode_ && !backing_off_ && display_.reason == bus::StopReason::kPathBlocked &&
+             presses_ - presses_at_back_off_ >= 2 && start_back_off(t, pose, pedestrians, false)) {
+    // Stopped twice in a row with the path blocked: back off and try again (below).
+  }
+  if (aided || gave_up_ || overrode_) {
+    // The aid drives (or the user has let it be).
+  } else if (backing_off_) {
+    // Done: far enough, long enough, or no more room. Then it lines up, if that is why it backed
+    // off (an icon shown by then is pressed first, below).
+    if ((pose.translation_m - back_off_from_).norm() >= p_.back_off_m || t - back_off_since_s_ > p_.back_off_max_s ||
+        !room_behind(pose, pedestrians)) {
+      backing_off_ = false;
+      presses_at_back_off_ = presses_;
+      waiting_since_s_ = -1.0;  // a new wait for the icon, from here
+      if (line_up_after_back_off_) {
+        const Eigen::Vector2d line_up(-p_.wait_distance_m, target_y_m_);
+        if (way_clear(pose, line_up)) {
+          lining_up_ = true;
+          line_up_since_s_ = t;
+        }
+      }
+    } else {
+      jy = -p_.back_off_joystick;
+    }
+  } else {
     if (icon && presses_ < p_.max_presses && t - icon_since_s_ >= user_.reaction_time_s) {
       // Press the button (or tap the back pad) once per icon.
       if (head_array) {
@@ -149,6 +199,8 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
           if (way_clear(pose, line_up)) {
             lining_up_ = true;
             line_up_since_s_ = t;
+          } else {
+            start_back_off(t, pose, pedestrians, true);  // then lines up from there, if it can
           }
         }
         // Face the door while waiting: turn on the spot (no forward deflection).
@@ -162,11 +214,12 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
             jx = std::clamp(-p_.turn_gain * face, -0.5, 0.5);
           }
         }
-      } else if (int side = obstacle_along(pose, pose.yaw_rad); side != 0 && lining_up_) {
+      } else if (int side = obstacle_along(pose, pose.yaw_rad); side != 0 && lining_up_ && std::abs(err) <= 0.2) {
         // Something in the way of lining up (it was clear when it set off): stop and wait there.
+        // (Still turning on the spot towards the point, what stands ahead now is not in the way.)
         lining_up_ = false;
         waiting_since_s_ = t;
-      } else if (side != 0) {
+      } else if (side != 0 && !lining_up_) {
         // Something in the way: slow right down and turn away from it, or the other way if that
         // turn would swing the chair into something; if both would, stop.
         const double away = side > 0 ? -0.2 : 0.2;  // yaw change of a turn away from it
@@ -190,10 +243,13 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         } else {
           jx = hold ? 0.0 : std::clamp(-p_.turn_gain * err, -0.6, 0.6);
           jy = hold || std::abs(err) < 0.5 ? p_.cruise_joystick : 0.25;
-          // Lining up, the wall is near ahead: turn on the spot towards the point, then drive to it.
-          if (lining_up_ && (hold || std::abs(err) > 0.2)) {
+          // Lining up, the wall is near ahead: turn on the spot towards the point (way_clear saw that
+          // turn clear, whatever stands ahead now), then drive to it.
+          if (lining_up_ && std::abs(err) > 0.2) {
             jy = 0.0;
-            if (hold) jx = 0.0;
+            jx = turn_touches(pose, err > 0.0 ? 0.2 : -0.2) ? 0.0 : std::clamp(-p_.turn_gain * err, -0.6, 0.6);
+          } else if (lining_up_ && hold) {
+            jx = jy = 0.0;
           }
         }
       }

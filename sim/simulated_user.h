@@ -42,6 +42,16 @@ struct SimulatedUserParams {
   // this far, would touch one, the user slows and turns away from it (towards the opening if it
   // stands dead ahead).
   double avoid_ahead_m{0.6};
+  // Like a person, a joystick user whose chair is stuck backs straight off and tries again: when
+  // the aid has stopped twice in a row with the path blocked, or when, waiting with no icon, the
+  // user can neither turn to face the door nor line up with it (the way is not clear). It backs
+  // off up to back_off_m (for at most back_off_max_s), only while the footprint a step further
+  // back stays clear of what it sees and nobody stands behind; at most max_back_offs times an
+  // episode. Head-array users do not (no proportional reverse). 0: never.
+  int max_back_offs{2};
+  double back_off_m{0.4};
+  double back_off_max_s{4.0};
+  double back_off_joystick{0.4};  // backward deflection
 };
 
 class SimulatedUser {
@@ -66,10 +76,18 @@ class SimulatedUser {
   double first_icon_s() const { return first_icon_s_; }  // < 0 if never shown
   bool lined_up() const { return line_up_since_s_ >= 0.0; }  // it drove to line up with the door
   double first_press_s() const { return first_press_s_; }
+  int back_offs() const { return back_offs_; }  // times the stuck chair was backed off
 
  private:
   void send_input(bus::CanBus& bus, bus::InputId id, bool pressed);
   bool someone_ahead(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
+  // Whether a pedestrian stands behind the chair (mirrored someone_ahead).
+  bool someone_behind(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
+  // Starts backing off (false if the user may not: head array, none left, or no room behind).
+  bool start_back_off(double t_s, const Transform2<frame::World, frame::Vehicle>& pose,
+                      const std::vector<Eigen::Vector2d>& pedestrians, bool then_line_up);
+  // Whether one more step straight back from pose is clear of what the user sees.
+  bool room_behind(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
   // 0 if driving on straight along yaw_rad is clear; else +1 / -1: the obstacle ahead is to the
   // left / right of the chair.
   int obstacle_along(const Transform2<frame::World, frame::Vehicle>& pose, double yaw_rad) const;
@@ -101,6 +119,12 @@ class SimulatedUser {
   double tap_release_s_{-1.0};
   double first_icon_s_{-1.0}, first_press_s_{-1.0};
   int presses_{0};
+  int back_offs_{0};
+  int presses_at_back_off_{0};          // presses_ when the last back-off ended
+  bool backing_off_{false};
+  bool line_up_after_back_off_{false};  // it backed off because it could not line up or face the door
+  double back_off_since_s_{-1.0};
+  Eigen::Vector2d back_off_from_{Eigen::Vector2d::Zero()};
   bool gave_up_{false}, overrode_{false};
   bool pads_[3]{false, false, false};  // back, left, right as sent
   bus::ControlState last_state_{bus::ControlState::kManual};

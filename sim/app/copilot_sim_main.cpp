@@ -319,6 +319,7 @@ int cmd_run(const std::string& scenario_path, const std::string& urdf, const std
   std::printf("  %.1f s simulated in %.1f s (%.1fx real time); path %.2f m", r.sim_time_s, r.wall_time_s,
               r.sim_time_s / std::max(r.wall_time_s, 1e-9), r.path_length_m);
   if (r.lined_up) std::printf(", no icon where the user waited: it lined up with the door");
+  if (r.backed_off) std::printf(", the chair stuck: the user backed it off %d time%s", r.backed_off, r.backed_off == 1 ? "" : "s");
   if (r.offered) std::printf(", door offered at %.2f m", r.detection_distance_m);
   if (r.time_to_traverse_s >= 0) std::printf(", traversal %.1f s", r.time_to_traverse_s);
   if (r.door_width_m > 0) std::printf(", door seen at (%.2f, %.2f) %.2f m wide", r.door_x_m, r.door_y_m, r.door_width_m);

@@ -26,6 +26,16 @@ EpisodeParams fast() {
   return p;
 }
 
+// As the bench runs: the units calibrated on the simulated rig first (once per test binary).
+EpisodeParams calibrated() {
+  static const EpisodeParams p = [] {
+    EpisodeParams q = fast();
+    q.luts = calibrate_simulated_chair(chair(), q.sensor);
+    return q;
+  }();
+  return p;
+}
+
 worlds::Scenario doorway(double width_m, double x, double y, double yaw_deg) {
   worlds::Scenario s;
   s.name = "test_door";
@@ -175,6 +185,42 @@ TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
   EXPECT_EQ(r.contacts, 0) << r.detail;
   EXPECT_NE(to_json(r).find("\"lined_up\":true"), std::string::npos);
+}
+
+// paper_00410 of the 1,000-door run: the user drove up behind the free end of a leaf swung
+// towards the chair, and every press stopped at once, the path blocked (no arc or turn on the
+// spot clears the leaf's end). A person backs off and tries again; the simulated user does so
+// after two such stops. Backing off is refused where something stands a step behind.
+TEST(ClosedLoop, StoppedTwiceWithThePathBlockedTheUserBacksOffAndTriesAgain) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 410);
+  EpisodeParams stay = fast();
+  stay.user.max_back_offs = 0;
+  const EpisodeResult stuck = run_episode(s, chair(), stay);
+  EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << stuck.detail;
+  EXPECT_EQ(stuck.backed_off, 0);
+  const EpisodeResult r = run_episode(s, chair(), fast());
+  EXPECT_GE(r.backed_off, 1);
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_NE(to_json(r).find("\"backed_off\":"), std::string::npos);
+}
+
+// paper_00601 of the 1,000-door run: driving to the door, the user ended beside a leaf swung
+// towards it, which hides the door; shown no icon, it can neither face the door nor line up with
+// it from there. It backs off, lines up and is offered the door (calibrated units, as the bench
+// runs: uncalibrated, the stack is offered a false opening beside the leaf from there).
+TEST(ClosedLoop, WaitingWhereItCannotLineUpTheUserBacksOffFirst) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 601);
+  EpisodeParams stay = calibrated();
+  stay.user.max_back_offs = 0;
+  const EpisodeResult stuck = run_episode(s, chair(), stay);
+  EXPECT_EQ(stuck.outcome, Outcome::kNeverDetected) << stuck.detail;
+  EXPECT_FALSE(stuck.lined_up);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.backed_off, 1);
+  EXPECT_TRUE(r.lined_up);
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
 }
 
 // paper_00030 and 00169 of seed 2: a door whose leaf, swung towards the chair, is seen at a grazing
