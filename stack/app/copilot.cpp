@@ -166,13 +166,27 @@ void Copilot::plan(double t_s) {
     return;
   }
   // A short room or corridor beyond: the goal comes back along the normal until the footprint fits
-  // there, clear of what the costmap has seen, but no nearer the sill than min_goal_past_sill_m.
+  // there, clear of what the costmap has seen ahead of it, but no nearer the sill than
+  // min_goal_past_sill_m. Only what is ahead of the footprint's front edge (a corridor's far wall),
+  // or touches the footprint, brings it back: something beside it (a leaf leaning over the passage)
+  // would not go away nearer the sill, and there, in a thick wall (hard_00020, 00032: 0.44 and
+  // 0.33 m), the chair's rear was still in the doorway when the stack said DONE.
   DoorPathParams path_params = config_.path;
+  // The highest point cost along the front edge of the footprint placed at `at`.
+  const auto front_cost = [&](const Transform2<frame::Odom, frame::Vehicle>& at) {
+    double x_max = -1e9, c = 0.0;
+    for (const auto& q : costmap_.outline_samples()) x_max = std::max(x_max, q.x());
+    for (const auto& q : costmap_.outline_samples()) {
+      if (q.x() >= x_max - 0.5 * costmap_.params().resolution_m) c = std::max(c, costmap_.cost_at(at * q));
+    }
+    return c;
+  };
   const Eigen::Vector2d normal(std::cos(committed_->yaw_odom_rad), std::sin(committed_->yaw_odom_rad));
   constexpr double kGoalStep_m = 0.05, kGoalMaxCost = 0.5;  // some room ahead: the planner runs a little past G
   while (path_params.goal_past_sill_m - kGoalStep_m >= path_params.min_goal_past_sill_m) {
     const Eigen::Vector2d g = committed_->centre_odom_m + path_params.goal_past_sill_m * normal;
-    if (costmap_.footprint_cost(Transform2<frame::Odom, frame::Vehicle>(g.x(), g.y(), committed_->yaw_odom_rad)) < kGoalMaxCost) break;
+    const Transform2<frame::Odom, frame::Vehicle> at_g(g.x(), g.y(), committed_->yaw_odom_rad);
+    if (!costmap_.footprint_collides(at_g) && front_cost(at_g) < kGoalMaxCost) break;
     path_params.goal_past_sill_m -= kGoalStep_m;
   }
   status_.path = make_door_path(committed_->centre_odom_m, committed_->yaw_odom_rad, committed_->width_m,

@@ -223,6 +223,21 @@ TEST(ClosedLoop, WaitingWhereItCannotLineUpTheUserBacksOffFirst) {
   EXPECT_EQ(r.contacts, 0) << r.detail;
 }
 
+// hard_00020 and 00032: walls 0.44 and 0.33 m thick, and a leaf leaning over the passage
+// beside where G is. The goal used to come back towards the sill for what stood beside the
+// footprint there, to 0.79 m past it, where the chair's rear was still inside the wall when the
+// stack said DONE (a timeout). Only what stands ahead of the footprint, or touches it, brings G
+// back now; both go through.
+TEST(ClosedLoop, ALeafBesideTheGoalDoesNotBringItBackIntoAThickWall) {
+  for (const int index : {20, 32}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kHard, 1, index);
+    ASSERT_GT(s.wall.thickness_m, 0.3) << s.name;
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+  }
+}
+
 // paper_00030 and 00169 of seed 2: a door whose leaf, swung towards the chair, is seen at a grazing
 // angle and returns only sparse pixels. With a boundary made at 15 % of the band I_D sees (not
 // 30 %), the stack measured these doors differently and drove the chair into the leaf, both times
