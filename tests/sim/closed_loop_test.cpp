@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "sim/calibration_rig.h"
 #include "worlds/generator.h"
@@ -187,40 +188,31 @@ TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
   EXPECT_NE(to_json(r).find("\"lined_up\":true"), std::string::npos);
 }
 
-// paper_00410 of the 1,000-door run: the user drove up behind the free end of a leaf swung
-// towards the chair, and every press stopped at once, the path blocked (no arc or turn on the
-// spot clears the leaf's end). A person backs off and tries again; the simulated user does so
-// after two such stops. Backing off is refused where something stands a step behind.
-TEST(ClosedLoop, StoppedTwiceWithThePathBlockedTheUserBacksOffAndTriesAgain) {
-  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 410);
-  EpisodeParams stay = fast();
-  stay.user.max_back_offs = 0;
-  const EpisodeResult stuck = run_episode(s, chair(), stay);
-  EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << stuck.detail;
-  EXPECT_EQ(stuck.backed_off, 0);
-  const EpisodeResult r = run_episode(s, chair(), fast());
-  EXPECT_GE(r.backed_off, 1);
-  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
-  EXPECT_EQ(r.contacts, 0) << r.detail;
-  EXPECT_NE(to_json(r).find("\"backed_off\":"), std::string::npos);
-}
-
-// paper_00601 of the 1,000-door run: driving to the door, the user ended beside a leaf swung
-// towards it, which hides the door; shown no icon, it can neither face the door nor line up with
-// it from there. It backs off, lines up and is offered the door (calibrated units, as the bench
-// runs: uncalibrated, the stack is offered a false opening beside the leaf from there).
-TEST(ClosedLoop, WaitingWhereItCannotLineUpTheUserBacksOffFirst) {
-  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 601);
-  EpisodeParams stay = calibrated();
-  stay.user.max_back_offs = 0;
-  const EpisodeResult stuck = run_episode(s, chair(), stay);
-  EXPECT_EQ(stuck.outcome, Outcome::kNeverDetected) << stuck.detail;
-  EXPECT_FALSE(stuck.lined_up);
-  const EpisodeResult r = run_episode(s, chair(), calibrated());
-  EXPECT_EQ(r.backed_off, 1);
-  EXPECT_TRUE(r.lined_up);
-  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
-  EXPECT_EQ(r.contacts, 0) << r.detail;
+// Two episodes of the 1,000-door run where the simulated user stood stuck until it gave up, and
+// a person would back off and try again (checked with back-offs turned off). paper_00410: the
+// user drove up behind the free end of a leaf swung towards the chair, and every press stopped at
+// once, the path blocked (no arc or turn on the spot clears the leaf's end); the user backs off
+// after two such stops. paper_00601: driving to the door, the user ended beside such a leaf,
+// which hides the door; shown no icon, it can neither face the door nor line up with it from
+// there; it backs off, lines up and is offered the door. (Calibrated units, as the bench runs:
+// uncalibrated, the stack is offered a false opening beside paper_00601's leaf.)
+TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
+  for (const auto& [index, stuck_outcome, lines_up] :
+       {std::tuple{410, Outcome::kStoppedBlocked, false}, std::tuple{601, Outcome::kNeverDetected, true}}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, index);
+    EpisodeParams stay = calibrated();
+    stay.user.max_back_offs = 0;
+    const EpisodeResult stuck = run_episode(s, chair(), stay);
+    EXPECT_EQ(stuck.outcome, stuck_outcome) << s.name << ": " << stuck.detail;
+    EXPECT_EQ(stuck.backed_off, 0) << s.name;
+    EXPECT_FALSE(stuck.lined_up) << s.name;
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.backed_off, 1) << s.name;
+    EXPECT_EQ(r.lined_up, lines_up) << s.name;
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+    EXPECT_NE(to_json(r).find("\"backed_off\":1"), std::string::npos) << s.name;
+  }
 }
 
 // hard_00020 and 00032: walls 0.44 and 0.33 m thick, and a leaf leaning over the passage
