@@ -171,6 +171,15 @@ void Copilot::plan(double t_s) {
   // or touches the footprint, brings it back: something beside it (a leaf leaning over the passage)
   // would not go away nearer the sill, and there, in a thick wall (hard_00020, 00032: 0.44 and
   // 0.33 m), the chair's rear was still in the doorway when the stack said DONE.
+  // The committed door's jambs, where the tracker has them, are obstacles whatever the costmap
+  // kept of them: approached at an angle, a jamb's corner is seen edge-on or not at all from up
+  // close, and the rays passing through the opening clear its cell (paper_00229 of seed 3: the
+  // chair's right wheel touched the near right casing it had lost).
+  const Eigen::Vector2d along_door(-std::sin(committed_->yaw_odom_rad), std::cos(committed_->yaw_odom_rad));
+  for (const double side : {-0.5, 0.5}) {
+    costmap_.set_occupied(committed_->centre_odom_m + side * committed_->width_m * along_door, true);
+  }
+  costmap_.refresh();
   DoorPathParams path_params = config_.path;
   // The highest point cost along the front edge of the footprint placed at `at`.
   const auto front_cost = [&](const Transform2<frame::Odom, frame::Vehicle>& at) {

@@ -230,6 +230,18 @@ TEST(ClosedLoop, ALeafBesideTheGoalDoesNotBringItBackIntoAThickWall) {
   }
 }
 
+// paper_00229 of seed 3: pressed 0.5 m off the centreline, the chair turned into the door at
+// 23 deg, and its right wheel touched the near right casing: the costmap had lost that corner
+// (seen edge-on from the right, its cell cleared by the rays through the opening). The committed
+// door's jambs are obstacles whatever the costmap kept; it goes through with 7 cm to spare.
+TEST(ClosedLoop, TheCommittedDoorsJambsAreObstaclesThoughTheCostmapLostOne) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 229);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_GT(r.min_clearance_m, 0.03) << r.detail;
+}
+
 // paper_00030 and 00169 of seed 2: a door whose leaf, swung towards the chair, is seen at a grazing
 // angle and returns only sparse pixels. With a boundary made at 15 % of the band I_D sees (not
 // 30 %), the stack measured these doors differently and drove the chair into the leaf, both times
