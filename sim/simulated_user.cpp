@@ -134,9 +134,10 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
     jx = 0.6;
     jy = 0.3;
     overrode_ = true;
-  } else if (!aided && !gave_up_ && !overrode_ && !backing_off_ && display_.reason == bus::StopReason::kPathBlocked &&
-             presses_ - presses_at_back_off_ >= 2 && start_back_off(t, pose, pedestrians, false)) {
-    // Stopped twice in a row with the path blocked: back off and try again (below).
+  }
+  if (!aided && !gave_up_ && !overrode_ && !backing_off_ && display_.reason == bus::StopReason::kPathBlocked &&
+      presses_ - presses_at_back_off_ >= 2) {
+    start_back_off(t, pose, pedestrians, false);  // stopped twice in a row with the path blocked: back off, try again
   }
   if (aided || gave_up_ || overrode_) {
     // The aid drives (or the user has let it be).

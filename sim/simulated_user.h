@@ -44,7 +44,8 @@ struct SimulatedUserParams {
   double avoid_ahead_m{0.6};
   // Like a person, a joystick user whose chair is stuck backs straight off and tries again: when
   // the aid has stopped twice in a row with the path blocked, or when, waiting with no icon, the
-  // user can neither turn to face the door nor line up with it (the way is not clear). It backs
+  // user would line up with the door but the way there is not clear (then it lines up from where
+  // it backed off to). It backs
   // off up to back_off_m (for at most back_off_max_s), only while the footprint a step further
   // back stays clear of what it sees and nobody stands behind; at most max_back_offs times an
   // episode. Head-array users do not (no proportional reverse). 0: never.
@@ -122,7 +123,7 @@ class SimulatedUser {
   int back_offs_{0};
   int presses_at_back_off_{0};          // presses_ when the last back-off ended
   bool backing_off_{false};
-  bool line_up_after_back_off_{false};  // it backed off because it could not line up or face the door
+  bool line_up_after_back_off_{false};  // it backed off because the way to line up was not clear
   double back_off_since_s_{-1.0};
   Eigen::Vector2d back_off_from_{Eigen::Vector2d::Zero()};
   bool gave_up_{false}, overrode_{false};

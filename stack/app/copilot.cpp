@@ -165,28 +165,33 @@ void Copilot::plan(double t_s) {
     blocked_ = 0;
     return;
   }
+  // The committed door's jambs, where the tracker has them, are obstacles whatever the costmap
+  // kept of them: approached at an angle, a jamb's corner is seen edge-on or not at all from up
+  // close, and the rays passing through the opening clear its cell (paper_00229 of seed 3: the
+  // chair's right wheel touched the near right casing it had lost). The distance field is
+  // recomputed only if that made a cell occupied.
+  const Eigen::Vector2d along_door(-std::sin(committed_->yaw_odom_rad), std::cos(committed_->yaw_odom_rad));
+  bool jamb_cell_added = false;
+  for (const double side : {-0.5, 0.5}) {
+    const Eigen::Vector2d jamb = committed_->centre_odom_m + side * committed_->width_m * along_door;
+    jamb_cell_added = jamb_cell_added || costmap_.state_at(jamb) != CellState::kOccupied;
+    costmap_.set_occupied(jamb, true);
+  }
+  if (jamb_cell_added) costmap_.refresh();
   // A short room or corridor beyond: the goal comes back along the normal until the footprint fits
   // there, clear of what the costmap has seen ahead of it, but no nearer the sill than
   // min_goal_past_sill_m. Only what is ahead of the footprint's front edge (a corridor's far wall),
   // or touches the footprint, brings it back: something beside it (a leaf leaning over the passage)
   // would not go away nearer the sill, and there, in a thick wall (hard_00020, 00032: 0.44 and
   // 0.33 m), the chair's rear was still in the doorway when the stack said DONE.
-  // The committed door's jambs, where the tracker has them, are obstacles whatever the costmap
-  // kept of them: approached at an angle, a jamb's corner is seen edge-on or not at all from up
-  // close, and the rays passing through the opening clear its cell (paper_00229 of seed 3: the
-  // chair's right wheel touched the near right casing it had lost).
-  const Eigen::Vector2d along_door(-std::sin(committed_->yaw_odom_rad), std::cos(committed_->yaw_odom_rad));
-  for (const double side : {-0.5, 0.5}) {
-    costmap_.set_occupied(committed_->centre_odom_m + side * committed_->width_m * along_door, true);
-  }
-  costmap_.refresh();
   DoorPathParams path_params = config_.path;
+  double front_x = -1e9;  // the footprint's front edge (vehicle frame)
+  for (const auto& q : costmap_.outline_samples()) front_x = std::max(front_x, q.x());
   // The highest point cost along the front edge of the footprint placed at `at`.
   const auto front_cost = [&](const Transform2<frame::Odom, frame::Vehicle>& at) {
-    double x_max = -1e9, c = 0.0;
-    for (const auto& q : costmap_.outline_samples()) x_max = std::max(x_max, q.x());
+    double c = 0.0;
     for (const auto& q : costmap_.outline_samples()) {
-      if (q.x() >= x_max - 0.5 * costmap_.params().resolution_m) c = std::max(c, costmap_.cost_at(at * q));
+      if (q.x() >= front_x - 0.5 * costmap_.params().resolution_m) c = std::max(c, costmap_.cost_at(at * q));
     }
     return c;
   };

@@ -65,7 +65,7 @@ struct PlanResult {
   double cost{0.0};
   double obstacle_cost{0.0};
   int evaluated{0};
-  int discarded{0};          // footprint overlaps an obstacle (C_obst over c_max)
+  int discarded{0};          // footprint overlaps an obstacle (C_obst over c_max), or a turn on the spot without progress
   int pruned{0};             // could no longer beat the best (their footprint checks cut short)
   std::vector<Transform2<frame::Odom, frame::Vehicle>> trajectory;  // the chosen one, for drawing
 };
