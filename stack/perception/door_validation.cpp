@@ -28,6 +28,17 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("unseen_edge_margin_m", p.unseen_edge_margin_m);
   r.field("unseen_edge_columns", p.unseen_edge_columns);
   r.field("unseen_edge_step_m", p.unseen_edge_step_m);
+  r.field("low_jamb_skip_columns", p.low_jamb_skip_columns);
+  r.field("low_jamb_columns", p.low_jamb_columns);
+  r.field("low_jamb_depth_m", p.low_jamb_depth_m);
+  r.field("low_jamb_behind_m", p.low_jamb_behind_m);
+  r.field("low_jamb_rows", p.low_jamb_rows);
+  r.field("low_jamb_max_height_m", p.low_jamb_max_height_m);
+  r.ensure(p.low_jamb_columns >= 0, "low_jamb_columns", "must be >= 0 (0: no low-jamb test)");
+  r.ensure(p.low_jamb_skip_columns >= 0, "low_jamb_skip_columns", "must be >= 0");
+  r.ensure(p.low_jamb_rows >= 1, "low_jamb_rows", "must be >= 1");
+  r.ensure(p.low_jamb_depth_m > 0.0 && p.low_jamb_behind_m > p.low_jamb_depth_m, "low_jamb_behind_m",
+           "must exceed low_jamb_depth_m > 0");
   r.ensure(p.min_width_m > 0.0 && p.min_width_m < p.max_width_m, "max_width_m", "must exceed min_width_m > 0");
   r.ensure(p.max_yaw_rad > 0.0 && p.max_yaw_rad < 1.58, "max_yaw_rad", "must be in (0, pi/2)");
   r.ensure(p.min_free_fraction >= 0.0 && p.min_free_fraction <= 1.0, "min_free_fraction", "must be in [0, 1]");
@@ -92,6 +103,42 @@ bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationP
          (at_min_range(g.right_m, g.right_column) && nothing_past(g.right_column - k, g.right_column, g.right_m.x()));
 }
 
+// Furniture is not a doorway: a wall's edge rises past the top of the view, so above a jamb's
+// highest pixel nothing is seen behind it. A chair's back or a file cabinet standing in front of a
+// wall ends at its top, and the wall shows above it, farther. Low where most of the columns just
+// outside the opening show that.
+bool low_jamb(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p, double floor_z_F) {
+  // One column: 1 low, 0 not, -1 no verdict (too little at the jamb's depth above the floor: the
+  // column looks through the opening, or between the sensors' views).
+  const auto low_column = [&](int u, double jamb_x) {
+    int top = -1, at_jamb = 0;  // the highest row at the jamb's depth, above the floor band
+    for (int v = 0; v < d.height; ++v) {
+      const float x = d.at(u, v);
+      if (x <= 0.0f || std::abs(x - jamb_x) > p.low_jamb_depth_m || d.z_at(v, x) - floor_z_F < p.floor_height_m) continue;
+      if (top < 0) top = v;
+      ++at_jamb;
+    }
+    if (at_jamb < p.low_jamb_rows) return -1;
+    if (d.z_at(top, jamb_x) - floor_z_F >= p.low_jamb_max_height_m) return 0;
+    int behind = 0;
+    for (int v = 0; v < top; ++v) behind += d.at(u, v) >= jamb_x + p.low_jamb_behind_m ? 1 : 0;
+    return behind >= p.low_jamb_rows ? 1 : 0;
+  };
+  const auto low_side = [&](int first, int step, double jamb_x) {
+    int low = 0, judged = 0;
+    for (int k = 0; k < p.low_jamb_columns; ++k) {
+      const int u = first + step * (p.low_jamb_skip_columns + k);
+      if (u < 0 || u >= d.width) break;
+      const int verdict = low_column(u, jamb_x);
+      if (verdict < 0) continue;
+      ++judged;
+      low += verdict;
+    }
+    return judged > 0 && 2 * low > judged;
+  };
+  return low_side(g.left_column, -1, g.left_m.x()) || low_side(g.right_column, 1, g.right_m.x());
+}
+
 // One ray-traced column of an opening: did something stand in the passage, and
 // where along the door line (0 at the left jamb, 1 at the right).
 struct TracedColumn {
@@ -124,6 +171,8 @@ DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorV
     c.rejection = DoorRejection::kNoWall;
   } else if (unseen_edge(g, d, p)) {
     c.rejection = DoorRejection::kUnseenEdge;
+  } else if (low_jamb(g, d, p, floor_z_F)) {
+    c.rejection = DoorRejection::kLowJamb;
   } else {
     // Ray trace through the opening: every column between the jambs must see
     // nothing standing closer than one chair length past the sill line.

@@ -39,6 +39,19 @@ struct DoorValidationParams {
   double unseen_edge_margin_m{0.08};
   int unseen_edge_columns{3};
   double unseen_edge_step_m{0.05};
+  // A jamb is a wall's edge, taller than the view; furniture in front of a wall (a chair, a file
+  // cabinet) ends at its top, and the wall behind shows above it. A jamb is low where, in most of
+  // the low_jamb_columns beside the opening, the highest pixel within low_jamb_depth_m of the jamb's
+  // depth is under low_jamb_max_height_m and at least low_jamb_rows above it show something
+  // low_jamb_behind_m or more behind. (Nothing seen above, as out of range, is no evidence.) The
+  // low_jamb_skip_columns next to the opening are left out: there one sensor sees past a leaf's
+  // hinge through the opening, where the other sees the leaf.
+  int low_jamb_skip_columns{3};
+  int low_jamb_columns{5};
+  double low_jamb_depth_m{0.15};
+  double low_jamb_behind_m{0.30};
+  int low_jamb_rows{4};
+  double low_jamb_max_height_m{1.6};
   int edge_columns{24};                // a jamb this close to I_D's edge with no wall seen beside it is cut off by
                                        // the view: then a leaf swung out (towards the chair) at the other jamb shows a door
 };
@@ -56,7 +69,8 @@ struct DoorDetection {
 
 // Why a gap was not a door, for diagnostics and tests.
 // kUnseenEdge: a jamb where a surface came under a sensor's minimum range, not an edge.
-enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge };
+// kLowJamb: a jamb that ends below the view with a wall seen behind above it (furniture).
+enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge, kLowJamb };
 
 struct DoorCandidate {
   DoorDetection door;

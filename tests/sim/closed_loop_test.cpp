@@ -242,6 +242,17 @@ TEST(ClosedLoop, TheCommittedDoorsJambsAreObstaclesThoughTheCostmapLostOne) {
   EXPECT_GT(r.min_clearance_m, 0.03) << r.detail;
 }
 
+// paper_00203 of seed 3 (the held-out 1,000-door run of the ninth session): 1.18 m between a
+// chair and a file cabinet standing 0.7-0.9 m in front of the wall, seen as a door from 2.8 m and
+// driven into (wrong_opening). Above both the wall shows, farther: furniture, not jambs. The real door
+// is 2.6 m to the gap's left.
+TEST(ClosedLoop, AGapBetweenFurnitureInFrontOfAWallIsNoDoor) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 203);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+}
+
 // paper_00030 and 00169 of seed 2: a door whose leaf, swung towards the chair, is seen at a grazing
 // angle and returns only sparse pixels. With a boundary made at 15 % of the band I_D sees (not
 // 30 %), the stack measured these doors differently and drove the chair into the leaf, both times

@@ -1,7 +1,8 @@
 // VALIDATE-DOORS (CoPilot §4.3.3) on hand-made gaps: an opening needs a wall along
 // the door line beside a jamb, or, where the other jamb is cut off by the image
 // edge, a leaf swung towards the chair; what stands in the passage narrows it; a
-// jamb at a sensor's minimum range with nothing seen past it is no edge.
+// jamb at a sensor's minimum range with nothing seen past it is no edge; furniture
+// with a wall seen above it is no jamb.
 
 #include "stack/perception/door_validation.h"
 
@@ -112,6 +113,41 @@ TEST(DoorValidation, AJambWhereASurfaceCameUnderTheSensorsMinimumRangeIsNoEdge) 
   far.gap.left_wall_dir = {0.0, 1.0};
   stand(far.fused, far.gap.left_column, 0.60f);
   EXPECT_EQ(far.validate(), DoorRejection::kNone);
+}
+
+TEST(DoorValidation, FurnitureWithTheWallSeenAboveItIsNoJamb) {
+  // Two jambs 2 m out; each jamb's column and 20 beyond it: up to `top_m` above the floor (1.2 m
+  // below F) they stand at the jamb's depth; above that the columns show `above_x` (0: nothing).
+  // Only the left jamb's column and the `low_columns` - 1 next to it are so; the others are a wall's.
+  const auto scene = [](double left_top_m, float above_x, int low_columns = 20) {
+    Scene s;
+    s.gap.left_wall_dir = {0.0, 1.0};
+    const auto fill = [&](int u, double top_m) {
+      for (int v = 0; v < s.fused.height; ++v) {
+        const double height = s.fused.z_at(v, 2.0) + 1.2;
+        s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + u)] = height <= top_m ? 2.0f : above_x;
+      }
+    };
+    for (int k = 0; k <= 20; ++k) {
+      fill(s.gap.left_column - k, k < low_columns ? left_top_m : 3.0);
+      fill(s.gap.right_column + k, 3.0);  // a wall, past the top of the view (2.7 m here)
+    }
+    return s.validate();
+  };
+  // A chair's back 0.9 m high, 0.9 m in front of the wall, which shows above it.
+  EXPECT_EQ(scene(0.9, 2.9f), DoorRejection::kLowJamb);
+  EXPECT_EQ(scene(1.3, 2.9f), DoorRejection::kLowJamb);  // a file cabinet
+  // A wall's edge: it rises past the top of the view, so nothing is seen above it.
+  EXPECT_EQ(scene(3.0, 2.9f), DoorRejection::kNone);
+  // Nothing seen above the low jamb (out of range, or dropped): no evidence either way.
+  EXPECT_EQ(scene(0.9, 0.0f), DoorRejection::kNone);
+  // Taller than any furniture (a leaf's top, seen from far off, with the room's wall above it).
+  EXPECT_EQ(scene(1.9, 3.5f), DoorRejection::kNone);
+  // Only in the three columns at the opening (one sensor seeing past a leaf's hinge, where
+  // the other sees the leaf): not judged. Farther out, most of the judged columns decide.
+  EXPECT_EQ(scene(0.9, 2.9f, 3), DoorRejection::kNone);
+  EXPECT_EQ(scene(0.9, 2.9f, 5), DoorRejection::kNone);   // 2 of the 5 judged columns
+  EXPECT_EQ(scene(0.9, 2.9f, 6), DoorRejection::kLowJamb);  // 3 of 5
 }
 
 }  // namespace
