@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace copilot::sim {
@@ -57,14 +58,19 @@ void SimulatedDepthSensor::capture_at(const Transform3<frame::World, frame::Sens
   out.stamp_s = scaled_.stamp_s;
   out.mm.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
   const auto uW = static_cast<std::size_t>(W);
+  const int pairs = std::min(w, W / 2);  // columns 2k and 2k + 1 repeat pixel k
   for (int v = 0; v < H; ++v) {
-    std::uint16_t* dst = &out.mm[static_cast<std::size_t>(v) * uW];
+    std::uint16_t* __restrict dst = &out.mm[static_cast<std::size_t>(v) * uW];
     if (v % 2 == 1 && v / 2 < h) {  // the odd row repeats the even one above it
-      std::copy(dst - uW, dst, dst);
+      std::memcpy(dst, dst - uW, uW * sizeof(std::uint16_t));
       continue;
     }
-    const std::uint16_t* src = &scaled_.mm[static_cast<std::size_t>(std::min(h - 1, v / 2) * w)];
-    for (int u = 0; u < W; ++u) dst[u] = src[std::min(w - 1, u / 2)];
+    const std::uint16_t* __restrict src = &scaled_.mm[static_cast<std::size_t>(std::min(h - 1, v / 2) * w)];
+    for (int k = 0; k < pairs; ++k) {  // branch-free, so it vectorises
+      dst[2 * k] = src[k];
+      dst[2 * k + 1] = src[k];
+    }
+    for (int u = 2 * pairs; u < W; ++u) dst[u] = src[std::min(w - 1, u / 2)];
   }
 }
 

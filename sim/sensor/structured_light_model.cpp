@@ -8,11 +8,14 @@
 #include <random>
 #include <stdexcept>
 
+#include "sim/simd8.h"
 #include "stack/core/rng.h"
 #include "stack/core/yaml_params.h"
 
 namespace copilot::sim {
 namespace {
+
+using namespace simd8;  // NOLINT: this file's per-pixel loops are written in its types
 
 constexpr std::uint8_t kGlassCode = static_cast<std::uint8_t>(static_cast<int>(worlds::Material::kGlass) + 1);
 constexpr std::uint8_t kDarkCode = static_cast<std::uint8_t>(static_cast<int>(worlds::Material::kDark) + 1);
@@ -24,19 +27,6 @@ std::uint64_t mix64(std::uint64_t z) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
-double unit(std::uint64_t h) { return static_cast<double>(h & 0xFFFFFFFFULL) * (1.0 / 4294967296.0); }
-// An approximately standard normal draw from 64 random bits: the Irwin-Hall sum
-// of four 16-bit uniforms (exact mean and variance, tails cut at 3.5 sigma),
-// far cheaper than an exact sampler or a table lookup that misses the cache.
-double gaussian(std::uint64_t h) {
-  const auto a = static_cast<double>(h & 0xFFFF) + static_cast<double>((h >> 16) & 0xFFFF) +
-                 static_cast<double>((h >> 32) & 0xFFFF) + static_cast<double>(h >> 48);
-  constexpr double kScale = 1.7320508075688772 / 65536.0;  // sqrt(12 / 4) per unit uniform
-  return (a + 2.0) * kScale - 2.0 * 1.7320508075688772;
-}
-
-// Rounds a non-negative value to the nearest integer (std::round is a libm call on baseline x86-64).
-double round_positive(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
 // The Redwood model: 80 x 80 cells x 5 depth bins (1, 3, 5, 7, 9 m).
 std::vector<float> load_redwood(const std::string& path) {
@@ -85,7 +75,11 @@ struct StructuredLightSensor::Tables {
   std::vector<std::uint32_t> col_cell, row_cell;  // grid index of the top-left neighbour (row: times grid_w)
   std::vector<float> col_weight, row_weight;      // 2 per column / row
   std::vector<float> grid;                        // per frame
-  std::vector<std::uint16_t> level_mm;  // quantised disparity level k (1/8 px) -> depth in mm
+  std::vector<std::int32_t> level_mm;   // quantised disparity level k (1/8 px) -> depth in mm (int32: a row gathers it)
+  std::vector<float> row_bins;          // per frame row: the Redwood bins of each pixel (5 x w)
+  std::vector<float> grid_row;          // per frame row: the smooth field at each grid column
+  std::vector<float> field;             // per frame row: the smooth field at each pixel
+  std::vector<std::uint8_t> edge;       // per frame row: 1 at a depth discontinuity
 };
 
 StructuredLightParams structured_light_preset(std::string_view name) {
@@ -230,7 +224,7 @@ StructuredLightSensor::StructuredLightSensor(const DepthIntrinsics& intr, const 
   t.level_mm[0] = 0;  // zero disparity: infinitely far, no return
   for (std::size_t k = 1; k < levels; ++k) {
     const double mm = std::round(1000.0 * fb * p.subpixel_steps / static_cast<double>(k));
-    t.level_mm[k] = mm >= 65535.0 ? 0 : static_cast<std::uint16_t>(mm);
+    t.level_mm[k] = mm >= 65535.0 ? 0 : static_cast<std::int32_t>(mm);
   }
 
   const double L = std::max(1.0, p.correlation_length_px * p.resolution_scale);
@@ -286,6 +280,206 @@ double StructuredLightSensor::distortion(int u, int v, double z) const {
   return 1.0;
 }
 
+namespace {
+
+// What one frame's pixels share: the sensor's constants and this frame's random keys.
+struct FrameConstants {
+  std::uint32_t key_drop, key_noise, key_edge;
+  float fb;            // f b, native pixels x m
+  float steps;         // sub-pixel steps per pixel of disparity
+  float sigma_g;       // Gaussian disparity noise (px); 0 without noise
+  float a_white, a_smooth;
+  bool quantize, shadows, range, materials, grazing;
+  float keep_base, far_per_m, nominal_m, min_m, max_m;
+  float dark_k, specular_k;
+  float cos_start, cos_full, inv_grazing;
+  float distortion_scale, synthetic_gain;
+  std::int32_t last_level;
+  const std::int32_t* level_mm;
+  const float* redwood;
+  const float* redwood_bins;          // this row's: 5 rows of w, bin k of pixel u at [k * w + u]
+  int width;
+  const float* pattern;               // this row's
+  const float* field;                 // this row's smooth field
+};
+
+// The integer hash of a pixel's draws (Wellons' lowbias32): 32-bit multiplies, which vectorise.
+template <class U>
+[[gnu::always_inline]] inline U hash32(U x) {
+  x ^= x >> 16;
+  x *= 0x7FEB352DU;
+  x ^= x >> 15;
+  x *= 0x846CA68BU;
+  x ^= x >> 16;
+  return x;
+}
+// Uniform draws in [0, 1) from the top 24 bits (exact in a float).
+[[gnu::always_inline]] inline float unit24(std::uint32_t h) {
+  return static_cast<float>(static_cast<std::int32_t>(h >> 8)) * (1.0f / 16777216.0f);
+}
+[[gnu::always_inline]] inline VF unit24(VU h) { return to_float(reinterpret_cast<VI>(h >> 8)) * (1.0f / 16777216.0f); }
+// Approximately standard normal draws: the Irwin-Hall sum of the hash's four bytes (exact mean and
+// variance, tails cut at 3.45 sigma), far cheaper than an exact sampler.
+[[gnu::always_inline]] inline VF gaussian32(VU h) {
+  const VU sum = (h & 0xFFU) + ((h >> 8) & 0xFFU) + ((h >> 16) & 0xFFU) + (h >> 24);
+  constexpr float kInvSigma = 1.0f / 147.80054f;  // sqrt(4 (256^2 - 1) / 12)
+  return to_float(reinterpret_cast<VI>(sum) - 510) * kInvSigma;
+}
+
+// What the model needs of eight pixels: where they are, what the camera saw there, and the
+// per-pixel tables (a row's pixels load them contiguously; scattered edge pixels one by one).
+struct Pixels8 {
+  VF z, inv_z;
+  VU index;        // pixel index + 1 (the hash's counter)
+  VI mat, cos255, lit;
+  VF bins[5];      // the pixel's Redwood bins (1, 3, 5, 7, 9 m)
+  VF pattern;      // the synthetic pattern
+  VF field;        // the smooth noise field (unit variance)
+};
+
+// The modelled depth (mm, 0: no return) of eight pixels: dropout, the unit's distortion, disparity
+// noise and quantisation.
+template <DistortionModel D>
+[[gnu::always_inline]] inline VI model8(const FrameConstants& c, const Pixels8& px) {
+  const VF z = px.z;
+  const VU h = hash32(c.key_drop + px.index * 0x9E3779B9U);
+  const VI all = VI{} - 1, none = VI{};
+  // Dropout: one draw against the combined probability.
+  VF keep = VF{} + c.keep_base;
+  keep *= (c.range ? all : none) & (z > c.nominal_m) ? 1.0f - c.far_per_m * (z - c.nominal_m) : VF{} + 1.0f;
+  const VF cs = to_float(px.cos255) * (1.0f / 255.0f);
+  const VI materials = c.materials ? all : none;
+  keep *= materials & (px.mat == kDarkCode) ? 1.0f - c.dark_k * vmin(VF{} + 1.0f, 0.5f + 0.5f * z) : VF{} + 1.0f;
+  keep *= materials & (px.mat == kSpecularCode) & (cs < 0.95f) ? VF{} + (1.0f - c.specular_k) : VF{} + 1.0f;
+  const VF graze = cs <= c.cos_full ? VF{} : (cs - c.cos_full) * c.inv_grazing;
+  keep *= (c.grazing ? all : none) & (cs < c.cos_start) ? graze : VF{} + 1.0f;
+  VI ok = (z > 0.0f) & ((c.shadows ? none : all) | (px.lit != 0)) & (px.mat != kGlassCode) &  // glass: no pattern back
+          ((c.range ? none : all) | ((z >= c.min_m) & (z <= c.max_m))) & (unit24(h) < keep);
+  // Irregular distortion (the depth this unit believes is z / m), then disparity d = f b / (z / m).
+  VF m = VF{} + 1.0f;
+  if constexpr (D == DistortionModel::kRedwood) {
+    const VF b = vmax(VF{}, vmin(VF{} + 4.0f, (z - 1.0f) * 0.5f));
+    const VI k = to_int(vmin(b, VF{} + 3.0f));
+    const VF f = b - to_float(k);
+    const VF b0 = k == 0 ? px.bins[0] : k == 1 ? px.bins[1] : k == 2 ? px.bins[2] : px.bins[3];
+    const VF b1 = k == 0 ? px.bins[1] : k == 1 ? px.bins[2] : k == 2 ? px.bins[3] : px.bins[4];
+    ok &= (b0 != 0.0f) & (b1 != 0.0f);
+    m = 1.0f + c.distortion_scale * ((1.0f - f) * b0 + f * b1 - 1.0f);
+  } else if constexpr (D == DistortionModel::kSynthetic) {
+    m = 1.0f + c.synthetic_gain * z * px.pattern;
+  }
+  ok &= m > 0.0f;
+  // Disparity noise, white and smooth (sigma_g is 0 without noise, a_smooth 0 without correlation).
+  const VF n = c.a_white * gaussian32(hash32(h ^ c.key_noise)) + c.a_smooth * px.field;
+  const VF d = c.fb * m * px.inv_z + c.sigma_g * n;
+  ok &= d > 0.0f;
+  VI mm;
+  if (c.quantize) {  // to 1/steps px: the level's depth from the table
+    const VI k = to_int(vmax(VF{}, vmin(VF{} + static_cast<float>(c.last_level), d * c.steps + 0.5f)));
+    for (int l = 0; l < kLanes; ++l) mm[l] = c.level_mm[k[l]];
+  } else {
+    mm = to_int(vmin(VF{} + 65535.0f, 1000.0f * c.fb / vmax(d, VF{} + 1e-3f) + 0.5f));
+    mm = mm >= 65535 ? none : mm;
+  }
+  return ok ? mm : none;
+}
+
+// One row of the frame, every pixel modelled as if no depth edge were near (w a multiple of 8).
+template <DistortionModel D>
+[[gnu::always_inline]] inline void model_row_impl(const FrameConstants& c, const float* z, const float* inv_z,
+                                                  const std::uint8_t* mat, const std::uint8_t* cos255, const std::uint8_t* lit,
+                                                  std::uint32_t first_pixel, int w, std::uint16_t* out) {
+  Pixels8 px{};
+  const VU lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (int u = 0; u + kLanes <= w; u += kLanes) {
+    px.z = load<VF>(z + u);
+    px.inv_z = load<VF>(inv_z + u);
+    px.index = first_pixel + static_cast<std::uint32_t>(u) + lane;
+    px.mat = load_bytes(mat + u);
+    px.cos255 = load_bytes(cos255 + u);
+    px.lit = load_bytes(lit + u);
+    if constexpr (D == DistortionModel::kRedwood) {
+      for (int k = 0; k < 5; ++k) px.bins[k] = load<VF>(c.redwood_bins + k * c.width + u);
+    } else if constexpr (D == DistortionModel::kSynthetic) {
+      px.pattern = load<VF>(c.pattern + u);
+    }
+    px.field = load<VF>(c.field + u);
+    const VS mm = __builtin_convertvector(model8<D>(c, px), VS);
+    std::memcpy(out + u, &mm, sizeof mm);
+  }
+}
+
+// Compiled for AVX2 as well as the baseline, the one chosen at load time (GCC function multi-versioning).
+#define COPILOT_MODEL_ROW(NAME, KIND)                                                                                 \
+  __attribute__((target_clones("arch=x86-64-v3", "default"))) void NAME(                                            \
+      const FrameConstants& c, const float* z, const float* inv_z, const std::uint8_t* mat, const std::uint8_t* cos255, \
+      const std::uint8_t* lit, std::uint32_t first_pixel, int w, std::uint16_t* out) {                                \
+    model_row_impl<KIND>(c, z, inv_z, mat, cos255, lit, first_pixel, w, out);                                        \
+  }
+COPILOT_MODEL_ROW(model_row_plain, DistortionModel::kNone)
+COPILOT_MODEL_ROW(model_row_redwood, DistortionModel::kRedwood)
+COPILOT_MODEL_ROW(model_row_synthetic, DistortionModel::kSynthetic)
+#undef COPILOT_MODEL_ROW
+
+// Up to eight pixels anywhere in the frame (the edge pixels whose depth an artefact moved), with
+// their depth z; `count` lanes are written to out_mm.
+template <DistortionModel D>
+void model_scattered(const FrameConstants& c, const RenderedView& view, const float* pattern,
+                     const std::uint32_t* pixel, const int* u, const float* z, int count, std::int32_t* out_mm) {
+  Pixels8 px{};
+  px.z = VF{};  // unused lanes: no return
+  px.inv_z = VF{};
+  for (int l = 0; l < count; ++l) {
+    const std::size_t i = pixel[l];
+    px.z[l] = z[l];
+    px.inv_z[l] = z[l] > 0.0f ? 1.0f / z[l] : 0.0f;
+    px.index[l] = pixel[l] + 1;
+    px.mat[l] = view.material[i];
+    px.cos255[l] = view.cos_incidence[i];
+    px.lit[l] = view.lit[i];
+    if (c.redwood_bins)
+      for (int k = 0; k < 5; ++k) px.bins[k][l] = c.redwood_bins[k * c.width + u[l]];
+    if (pattern) px.pattern[l] = pattern[i];
+    px.field[l] = c.field[u[l]];
+  }
+  const VI mm = model8<D>(c, px);
+  for (int l = 0; l < count; ++l) out_mm[l] = mm[l];
+}
+
+// Flags the pixels of a row at a depth discontinuity: a neighbour (4-connected) that differs by
+// more than the threshold, or has no return; off the image there is no neighbour.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void flag_edges(const float* up, const float* row,
+                                                                          const float* down, int w, float thr_m,
+                                                                          float thr_k, std::uint8_t* edge) {
+  const auto flag = [&](int u, float left, float right) {
+    const float z = row[u];
+    const auto dz = [z](float n) { return n > 0.0f ? std::abs(n - z) : 1e9f; };
+    const float worst = std::max(std::max(dz(left), dz(right)), std::max(dz(up[u]), dz(down[u])));
+    return static_cast<std::uint8_t>((z > 0.0f) & (worst > thr_m + thr_k * z));
+  };
+  if (w == 1) {
+    edge[0] = flag(0, row[0], row[0]);
+    return;
+  }
+  edge[0] = flag(0, row[0], row[1]);
+  edge[w - 1] = flag(w - 1, row[w - 2], row[w - 1]);
+  int u = 1;
+  for (; u + kLanes < w; u += kLanes) {  // the interior, eight at a time
+    const VF z = load<VF>(row + u);
+    const auto dz = [&z](VF n) {
+      const VF diff = n - z;
+      return n > 0.0f ? vmax(diff, -diff) : VF{} + 1e9f;
+    };
+    const VF worst = vmax(vmax(dz(load<VF>(row + u - 1)), dz(load<VF>(row + u + 1))), vmax(dz(load<VF>(up + u)), dz(load<VF>(down + u))));
+    const VI flagged = (z > 0.0f) & (worst > thr_m + thr_k * z);
+    const VB bytes = __builtin_convertvector(flagged & 1, VB);
+    std::memcpy(edge + u, &bytes, sizeof bytes);
+  }
+  for (; u + 1 < w; ++u) edge[u] = flag(u, row[u - 1], row[u + 1]);
+}
+
+}  // namespace
+
 void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_index, double stamp_s, DepthImage& out) {
   const StructuredLightParams& p = params_;
   Tables& t = *tables_;
@@ -300,7 +494,7 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   out.width = w;
   out.height = h;
   out.stamp_s = stamp_s;
-  out.mm.assign(pixels, 0);
+  out.mm.resize(pixels);  // every pixel is written below
 
   const std::uint64_t key = stream_key(seed_, name_ + "/frame/" + std::to_string(frame_index));
   const double fb = intr_.fx_px / p.resolution_scale * p.projector_baseline_m;  // native pixels
@@ -309,8 +503,6 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   const double sigma_total_px = p.noise ? p.noise_k * p.noise_scale * fb : 0.0;
   const double sigma_g = p.quantize ? std::sqrt(std::max(0.0, sigma_total_px * sigma_total_px - step * step / 12.0))
                                     : sigma_total_px;
-  const double a_white = std::sqrt(1.0 - p.noise_correlation);
-  const double a_smooth = std::sqrt(p.noise_correlation);
   const bool smooth = p.noise && p.noise_correlation > 0.0;
   if (smooth) {
     for (std::size_t j = 0; j < t.grid.size(); ++j) {
@@ -318,110 +510,132 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
     }
   }
   const double ds = p.dropout_scale;
-  const double es = p.edge_scale;
-  const bool redwood = p.distortion == DistortionModel::kRedwood;
-  const bool synthetic = p.distortion == DistortionModel::kSynthetic;
-  const double synthetic_gain = p.distortion_scale * p.synthetic_amplitude_per_m;
-  const double cos_start = std::cos(p.grazing_start_deg * std::numbers::pi / 180.0);
-  const double cos_full = std::cos(p.grazing_full_deg * std::numbers::pi / 180.0);
-  const double inv_grazing = 1.0 / (cos_start - cos_full);
-  const double far_per_m = ds * p.far_dropout / (p.max_range_m - p.nominal_range_m);
-  const double keep_base = 1.0 - p.base_dropout * ds;
-  const auto gw = static_cast<std::uint32_t>(t.grid_w);
+  FrameConstants c{};
+  c.key_drop = static_cast<std::uint32_t>(key);
+  c.key_noise = static_cast<std::uint32_t>(key >> 32) | 1U;
+  c.key_edge = hash32(static_cast<std::uint32_t>(key >> 32) ^ 0x5DEECE66U);
+  c.fb = static_cast<float>(fb);
+  c.steps = static_cast<float>(p.subpixel_steps);
+  c.sigma_g = p.noise ? static_cast<float>(sigma_g) : 0.0f;
+  c.a_white = static_cast<float>(std::sqrt(1.0 - p.noise_correlation));
+  c.a_smooth = smooth ? static_cast<float>(std::sqrt(p.noise_correlation)) : 0.0f;
+  c.quantize = p.quantize;
+  c.shadows = p.shadows;
+  c.range = p.range;
+  c.materials = p.materials;
+  c.grazing = p.grazing;
+  c.keep_base = static_cast<float>(1.0 - p.base_dropout * ds);
+  c.far_per_m = static_cast<float>(ds * p.far_dropout / (p.max_range_m - p.nominal_range_m));
+  c.nominal_m = static_cast<float>(p.nominal_range_m);
+  c.min_m = static_cast<float>(p.min_range_m);
+  c.max_m = static_cast<float>(p.max_range_m);
+  c.dark_k = static_cast<float>(ds * p.dark_dropout);
+  c.specular_k = static_cast<float>(ds * p.specular_dropout);
+  c.cos_start = static_cast<float>(std::cos(p.grazing_start_deg * std::numbers::pi / 180.0));
+  c.cos_full = static_cast<float>(std::cos(p.grazing_full_deg * std::numbers::pi / 180.0));
+  c.inv_grazing = 1.0f / (c.cos_start - c.cos_full);
+  c.distortion_scale = static_cast<float>(p.distortion_scale);
+  c.synthetic_gain = static_cast<float>(p.distortion_scale * p.synthetic_amplitude_per_m);
+  c.last_level = static_cast<std::int32_t>(t.level_mm.size()) - 1;
+  c.level_mm = t.level_mm.data();
+  c.width = w;
+  const auto row_kernel = p.distortion == DistortionModel::kRedwood     ? model_row_redwood
+                          : p.distortion == DistortionModel::kSynthetic ? model_row_synthetic
+                                                                        : model_row_plain;
+  const auto scattered = p.distortion == DistortionModel::kRedwood     ? model_scattered<DistortionModel::kRedwood>
+                         : p.distortion == DistortionModel::kSynthetic ? model_scattered<DistortionModel::kSynthetic>
+                                                                       : model_scattered<DistortionModel::kNone>;
+  const float* pattern = t.pattern.empty() ? nullptr : t.pattern.data();
+  // Pixels modelled apart from their row's blocks (an edge artefact moved their depth, or they are
+  // past the row's last whole block of eight), in batches of eight.
+  std::uint32_t batch_pixel[kLanes];
+  int batch_u[kLanes];
+  float batch_z[kLanes];
+  std::int32_t batch_mm[kLanes];
+  int batched = 0;
+  const auto flush = [&] {
+    if (batched == 0) return;
+    scattered(c, view, pattern, batch_pixel, batch_u, batch_z, batched, batch_mm);
+    for (int l = 0; l < batched; ++l) out.mm[batch_pixel[l]] = static_cast<std::uint16_t>(batch_mm[l]);
+    batched = 0;
+  };
+  const auto add = [&](std::size_t i, int u, float z) {
+    batch_pixel[batched] = static_cast<std::uint32_t>(i);
+    batch_u[batched] = u;
+    batch_z[batched] = z;
+    if (++batched == kLanes) flush();
+  };
+  const auto thr_m = static_cast<float>(p.edge_threshold_m), thr_k = static_cast<float>(p.edge_threshold_k);
+  const auto es = static_cast<float>(p.edge_scale);
+  const float hole = static_cast<float>(p.edge_hole_probability) * es;
+  const float jit = hole + static_cast<float>(p.jitter_probability) * es;
+  const float fly = jit + static_cast<float>(p.flying_probability) * es;
+  t.field.assign(static_cast<std::size_t>(w), 0.0f);  // stays 0 without correlated noise
+  t.edge.resize(static_cast<std::size_t>(w));
+  const auto gw = static_cast<std::size_t>(t.grid_w);
+  t.grid_row.resize(gw);
+  t.row_bins.resize(t.redwood.empty() ? 0 : 5 * static_cast<std::size_t>(w));
+  std::size_t bins_row = ~std::size_t{0};
+  float* const grid_row = t.grid_row.data();
 
   for (int v = 0; v < h; ++v) {
-    const std::uint32_t row_cell = smooth ? t.row_cell[static_cast<std::size_t>(v)] : 0u;
-    const float rw0 = smooth ? t.row_weight[2 * static_cast<std::size_t>(v)] : 0.0f;
-    const float rw1 = smooth ? t.row_weight[2 * static_cast<std::size_t>(v) + 1] : 0.0f;
-    for (int u = 0; u < w; ++u) {
-      const auto i = static_cast<std::size_t>(v * w + u);
-      double z = view.z_m[i];
-      if (z <= 0.0) continue;
-      double inv_z = view.inv_z[i];
-      const std::uint64_t hsh = mix64(key + (i + 1) * 0x9E3779B97F4A7C15ULL);
-      // Depth discontinuities: the neighbour that differs most.
-      if (p.edges) {
-        // A neighbour without a return is an edge; off the image there is no neighbour (the pixel itself).
-        const float* row = &view.z_m[static_cast<std::size_t>(v) * static_cast<std::size_t>(w)];
-        const float self = row[u];
-        const float zn[4] = {u > 0 ? row[u - 1] : self, u + 1 < w ? row[u + 1] : self, v > 0 ? row[u - w] : self,
-                             v + 1 < h ? row[u + w] : self};
-        double z_other = z;
-        double worst = 0.0;
+    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
+    if (smooth) {  // the field along this row: the grid's rows interpolated, then its columns
+      const std::size_t rc = t.row_cell[static_cast<std::size_t>(v)];
+      const float rw0 = t.row_weight[2 * static_cast<std::size_t>(v)], rw1 = t.row_weight[2 * static_cast<std::size_t>(v) + 1];
+      for (std::size_t j = 0; j < gw; ++j) grid_row[j] = rw0 * t.grid[rc + j] + rw1 * t.grid[rc + gw + j];
+      for (std::size_t u = 0; u < static_cast<std::size_t>(w); ++u) {
+        const std::size_t g = t.col_cell[u];
+        t.field[u] = t.col_weight[2 * u] * grid_row[g] + t.col_weight[2 * u + 1] * grid_row[g + 1];
+      }
+    }
+    c.field = t.field.data();
+    if (!t.redwood.empty()) {  // the row's bins, per pixel: refreshed where the model's cell row changes
+      const std::size_t cell_row = t.redwood_cell[row] / 80u;
+      if (cell_row != bins_row) {
+        bins_row = cell_row;
+        for (std::size_t k = 0; k < 5; ++k)
+          for (std::size_t u = 0; u < static_cast<std::size_t>(w); ++u) t.row_bins[k * static_cast<std::size_t>(w) + u] = t.redwood[5u * t.redwood_cell[row + u] + k];
+      }
+      c.redwood_bins = t.row_bins.data();
+    }
+    c.pattern = t.pattern.empty() ? nullptr : &t.pattern[row];
+    const float* z = &view.z_m[row];
+    std::uint16_t* o = &out.mm[row];
+    const auto first = static_cast<std::uint32_t>(row + 1);
+    row_kernel(c, z, &view.inv_z[row], &view.material[row], &view.cos_incidence[row], &view.lit[row], first, w, o);
+    for (int u = w - w % kLanes; u < w; ++u) add(row + static_cast<std::size_t>(u), u, z[u]);
+    flush();  // before the edge pass, which may overwrite these
+    if (p.edges) {
+      // Depth discontinuities: a flagged pixel may take an artefact against the neighbour that differs most.
+      const float* up = v > 0 ? z - w : z;
+      const float* down = v + 1 < h ? z + w : z;
+      flag_edges(up, z, down, w, thr_m, thr_k, t.edge.data());
+      for (int u = 0; u < w; ++u) {
+        if (!t.edge[static_cast<std::size_t>(u)]) continue;
+        const float self = z[u];
+        const float zn[4] = {u > 0 ? z[u - 1] : self, u + 1 < w ? z[u + 1] : self, up[u], down[u]};
+        float z_other = self;
+        float worst = 0.0f;
         for (const float n : zn) {
-          const double dz = n > 0.0f ? std::abs(static_cast<double>(n) - z) : 1e9;
+          const float dz = n > 0.0f ? std::abs(n - self) : 1e9f;
           if (dz > worst) {
             worst = dz;
             z_other = n;
           }
         }
-        if (worst > p.edge_threshold_m + p.edge_threshold_k * z) {
-          const std::uint64_t h2 = mix64(hsh ^ 0x5DEECE66DULL);
-          const double r = unit(h2);
-          const double hole = p.edge_hole_probability * es;
-          const double jit = hole + p.jitter_probability * es;
-          const double fly = jit + p.flying_probability * es;
-          if (r < hole || (z_other <= 0.0 && r < fly)) continue;
-          if (r < jit) {
-            z = z_other;
-            inv_z = 1.0 / z;
-          } else if (r < fly) {
-            z = z + unit(mix64(h2)) * (z_other - z);
-            inv_z = 1.0 / z;
-          }
+        const std::uint32_t h2 = hash32(c.key_edge + (first + static_cast<std::uint32_t>(u)) * 0x9E3779B9U);
+        const float r = unit24(h2);
+        if (r < hole || (z_other <= 0.0f && r < fly)) {
+          o[u] = 0;
+          continue;
         }
+        if (r >= fly) continue;  // no artefact: the modelled depth stands
+        // Jitter to the other surface, or a flying pixel between the two.
+        add(row + static_cast<std::size_t>(u), u, r < jit ? z_other : self + unit24(hash32(h2)) * (z_other - self));
       }
-      if (p.shadows && !view.lit[i]) continue;
-      const std::uint8_t mat = view.material[i];
-      if (mat == kGlassCode) continue;  // glass drawn: the pattern does not come back
-      if (p.range && (z < p.min_range_m || z > p.max_range_m)) continue;
-      // Dropout: one draw against the combined probability.
-      double keep = keep_base;
-      if (p.range && z > p.nominal_range_m) keep *= 1.0 - far_per_m * (z - p.nominal_range_m);
-      const double c = view.cos_incidence[i] * (1.0 / 255.0);
-      if (p.materials) {
-        if (mat == kDarkCode) keep *= 1.0 - ds * p.dark_dropout * std::min(1.0, 0.5 + 0.5 * z);
-        if (mat == kSpecularCode && c < 0.95) keep *= 1.0 - ds * p.specular_dropout;
-      }
-      if (p.grazing && c < cos_start) {
-        keep *= c <= cos_full ? 0.0 : (c - cos_full) * inv_grazing;
-      }
-      if (unit(hsh) >= keep) continue;
-      // Irregular distortion (the depth this unit believes is z / m), then
-      // disparity d = f b / (z / m).
-      double m = 1.0;
-      if (redwood) {
-        const float* bins = &t.redwood[5u * t.redwood_cell[i]];
-        const double b = std::clamp((z - 1.0) * 0.5, 0.0, 4.0);
-        const int k = std::min(3, static_cast<int>(b));
-        const double f = b - k;
-        if (bins[k] == 0.0f || bins[k + 1] == 0.0f) continue;
-        m = 1.0 + p.distortion_scale * ((1.0 - f) * bins[k] + f * bins[k + 1] - 1.0);
-      } else if (synthetic) {
-        m = 1.0 + synthetic_gain * z * t.pattern[i];
-      }
-      if (m <= 0.0) continue;
-      double d = fb * m * inv_z;
-      if (p.noise) {
-        double n = gaussian(mix64(hsh ^ 0x2545F4914F6CDD1DULL));
-        if (smooth) {
-          const auto uu = static_cast<std::size_t>(u);
-          const float* g = &t.grid[row_cell + t.col_cell[uu]];
-          const float cw0 = t.col_weight[2 * uu], cw1 = t.col_weight[2 * uu + 1];
-          const double field = rw0 * (cw0 * g[0] + cw1 * g[1]) + rw1 * (cw0 * g[gw] + cw1 * g[gw + 1]);
-          n = a_white * n + a_smooth * field;
-        }
-        d += sigma_g * n;
-      }
-      if (d <= 0.0) continue;
-      if (p.quantize) {
-        const auto k = static_cast<std::size_t>(d * p.subpixel_steps + 0.5);
-        out.mm[i] = k < t.level_mm.size() ? t.level_mm[k] : t.level_mm.back();
-        continue;
-      }
-      const double mm = round_positive(1000.0 * fb / d);
-      out.mm[i] = mm >= 65535.0 ? 0 : static_cast<std::uint16_t>(mm);
     }
+    flush();  // the smooth field is this row's
   }
 }
 

@@ -93,6 +93,55 @@ void WarpFuse::set_lut(std::size_t k, const DepthLut* lut) {
   }
 }
 
+namespace {
+
+// One row of a sensor's fused pixels, for project_row.
+struct ProjectedRow {
+  const std::uint16_t* mm;
+  int stride;
+  const float *rx, *ry, *rz, *la, *lb, *lc;
+  float ox, oy, oz, fx, fy, cx, cy;
+  int W, H, dump;
+};
+
+// Each pixel's point in F (the LUT applied), its I_D cell (dump: none) and forward distance.
+// Branch-free, so it vectorises; compiled for AVX2 as well as the baseline, the CPU choosing at
+// load time (GCC function multi-versioning).
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void project_row(const ProjectedRow& r, int n, float* __restrict row_x,
+                                                                           int* __restrict row_cell) {
+  const std::uint16_t* __restrict mm = r.mm;
+  const float* __restrict rx = r.rx;
+  const float* __restrict ry = r.ry;
+  const float* __restrict rz = r.rz;
+  const float* __restrict la = r.la;
+  const float* __restrict lb = r.lb;
+  const float* __restrict lc = r.lc;
+  const int stride = r.stride;
+  const float ox = r.ox, oy = r.oy, oz = r.oz, fx = r.fx, fy = r.fy, cx = r.cx, cy = r.cy;
+  const auto Wf = static_cast<float>(r.W), Hf = static_cast<float>(r.H);
+  const int W = r.W, dump = r.dump;
+  for (int j = 0; j < n; ++j) {
+    float z = 1e-3f * static_cast<float>(mm[j * stride]);
+    z *= (la[j] * z + lb[j]) * z + lc[j];  // X*, Y*, Z* = K (X, Y, Z), eq. (1)
+    const float px = ox + z * rx[j];
+    const float py = oy + z * ry[j];
+    const float pz = oz + z * rz[j];
+    const float inv = 1.0f / (px > 0.05f ? px : 0.05f);
+    const float uu = cx - fx * py * inv;
+    const float vv = cy - fy * pz * inv;
+    const bool in = (z > 0.0f) & (px > 0.05f) & (uu >= 0.0f) & (vv >= 0.0f) & (uu < Wf) & (vv < Hf);
+    float uc = uu > 0.0f ? uu : 0.0f;  // clamped, so the casts are defined; one compare per select vectorises
+    uc = uc < Wf - 1.0f ? uc : Wf - 1.0f;
+    float vc = vv > 0.0f ? vv : 0.0f;
+    vc = vc < Hf - 1.0f ? vc : Hf - 1.0f;
+    const int cell = static_cast<int>(vc) * W + static_cast<int>(uc);
+    row_cell[j] = in ? cell : dump;
+    row_x[j] = px;
+  }
+}
+
+}  // namespace
+
 void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& out) {
   if (out.width != template_.width || out.height != template_.height) out = template_;
   const int W = template_.width;
@@ -109,8 +158,6 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
   const auto fy = static_cast<float>(template_.fy_px);
   const auto cx = static_cast<float>(template_.cx_px) + 0.5f;  // + 0.5: truncation rounds to the nearest column
   const auto cy = static_cast<float>(template_.cy_px) + 0.5f;
-  const auto Wf = static_cast<float>(W);
-  const auto Hf = static_cast<float>(H);
   const int dump = static_cast<int>(cells);
   const int stride = params_.stride;
   for (std::size_t k = 0; k < sensors_.size() && k < frames.size(); ++k) {
@@ -137,25 +184,8 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
       const float* la = &s.a[first];
       const float* lb = &s.b[first];
       const float* lc = &s.c[first];
-      // Project the row (branch-free, so it vectorises), then keep the nearest point per cell.
-      for (int j = 0; j < n; ++j) {
-        float z = 1e-3f * static_cast<float>(mm[j * stride]);
-        z *= (la[j] * z + lb[j]) * z + lc[j];  // X*, Y*, Z* = K (X, Y, Z), eq. (1)
-        const float px = ox + z * rx[j];
-        const float py = oy + z * ry[j];
-        const float pz = oz + z * rz[j];
-        const float inv = 1.0f / (px > 0.05f ? px : 0.05f);
-        const float uu = cx - fx * py * inv;
-        const float vv = cy - fy * pz * inv;
-        const bool in = (z > 0.0f) & (px > 0.05f) & (uu >= 0.0f) & (vv >= 0.0f) & (uu < Wf) & (vv < Hf);
-        float uc = uu > 0.0f ? uu : 0.0f;  // clamped, so the casts are defined; one compare per select vectorises
-        uc = uc < Wf - 1.0f ? uc : Wf - 1.0f;
-        float vc = vv > 0.0f ? vv : 0.0f;
-        vc = vc < Hf - 1.0f ? vc : Hf - 1.0f;
-        const int cell = static_cast<int>(vc) * W + static_cast<int>(uc);
-        row_cell[j] = in ? cell : dump;
-        row_x[j] = px;
-      }
+      // Project the row, then keep the nearest point per cell.
+      project_row(ProjectedRow{mm, stride, rx, ry, rz, la, lb, lc, ox, oy, oz, fx, fy, cx, cy, W, H, dump}, n, row_x, row_cell);
       for (int j = 0; j < n; ++j) {
         const int i = row_cell[j];
         if (row_x[j] < nearest[i]) {

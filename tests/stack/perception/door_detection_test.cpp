@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
@@ -301,19 +303,28 @@ TEST(DoorDetection, ALeafAtItsHingeLeavesTheJambOnTheWallLine) {
     s.door.hinge = worlds::HingeSide::kRight;
     s.door.swing = c.swing;
     s.door.open_angle_deg = c.angle_deg;
-    const Seen seen = look(s);
-    ASSERT_TRUE(seen.door.has_value()) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
-    const DoorDetection& d = *seen.door;
-    const Eigen::Vector2d centre_world = seen.T_world_vehicle * d.centre_m;
-    const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
-    // The leaf's face towards the opening is seen at a grazing angle near the hinge (where the sensor
-    // returns nothing), or faces away from the chair: its thickness (4.5 cm) and the stop's depth
-    // (1.2 cm each side) may then not be taken off the width: never more, with 1 cm for noise.
-    const double slack = s.door.leaf_thickness_m + 2.0 * s.doorway.stop_depth_m + 0.01;
-    EXPECT_GT(d.width_m, s.clear_width_m() - 0.03);
-    EXPECT_LT(d.width_m, s.clear_width_m() + slack) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
-    EXPECT_NEAR(centre_world.x(), 0.0, 0.03);
-    EXPECT_NEAR(std::abs(yaw_world), 0.0, 3.0 * std::numbers::pi / 180.0);
+    // Five frames (fresh noise each), as the tracker sees them: every one finds the door; the
+    // jamb's depth, and so the centre, is on the wall line in the median frame, and within 5 cm
+    // in each (one frame in ten draws its jamb a few centimetres nearer).
+    std::vector<double> centre_x;
+    for (std::uint64_t frame = 0; frame < 5; ++frame) {
+      const Seen seen = look(s, "carmine-1.09", frame);
+      ASSERT_TRUE(seen.door.has_value()) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg, frame " << frame;
+      const DoorDetection& d = *seen.door;
+      const Eigen::Vector2d centre_world = seen.T_world_vehicle * d.centre_m;
+      const double yaw_world = wrap_angle(d.yaw_rad + seen.T_world_vehicle.yaw_rad);
+      // The leaf's face towards the opening is seen at a grazing angle near the hinge (where the sensor
+      // returns nothing), or faces away from the chair: its thickness (4.5 cm) and the stop's depth
+      // (1.2 cm each side) may then not be taken off the width: never more, with 1 cm for noise.
+      const double slack = s.door.leaf_thickness_m + 2.0 * s.doorway.stop_depth_m + 0.01;
+      EXPECT_GT(d.width_m, s.clear_width_m() - 0.03);
+      EXPECT_LT(d.width_m, s.clear_width_m() + slack) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
+      EXPECT_NEAR(centre_world.x(), 0.0, 0.05);
+      EXPECT_NEAR(std::abs(yaw_world), 0.0, 3.0 * std::numbers::pi / 180.0);
+      centre_x.push_back(centre_world.x());
+    }
+    std::nth_element(centre_x.begin(), centre_x.begin() + 2, centre_x.end());
+    EXPECT_NEAR(centre_x[2], 0.0, 0.03) << "swing " << static_cast<int>(c.swing) << " at " << c.angle_deg << " deg";
   }
 }
 
