@@ -38,20 +38,26 @@ void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanPara
   std::vector<int> any_count(static_cast<std::size_t>(bins));  // every return, floor included
   std::vector<float> farthest_in(static_cast<std::size_t>(bins));
   std::vector<int> farthest_row_in(static_cast<std::size_t>(bins));
+  // Per row, the height above F per metre of forward distance (z_at(v, x) = rise[v] x).
+  std::vector<float> rise(static_cast<std::size_t>(d.height));
+  for (int v = 0; v < d.height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(d.z_at(v, 1.0));
+  const auto max_range = static_cast<float>(p.max_range_m);
+  const auto inv_bin = static_cast<float>(1.0 / bin);
+  const auto band_lo = static_cast<float>(floor_z_F + p.min_height_m), band_hi = static_cast<float>(floor_z_F + p.max_height_m);
   for (int u = 0; u < d.width; u += p.column_step) {
     std::fill(count.begin(), count.end(), 0);
     std::fill(any_count.begin(), any_count.end(), 0);
+    const float* x_col = d.x_m.data() + u;
     for (int v = 0; v < d.height; ++v) {
-      const float x = d.at(u, v);
-      if (x <= 0.0f || x > p.max_range_m) continue;
-      const auto a = static_cast<std::size_t>(x / bin);
-      if (any_count[a]++ == 0 || x > farthest_in[a]) {
-        farthest_in[a] = x;
-        farthest_row_in[a] = v;
+      const float x = x_col[static_cast<std::ptrdiff_t>(v) * d.width];
+      if (x <= 0.0f || x > max_range) continue;
+      const auto b = static_cast<std::size_t>(x * inv_bin);
+      if (any_count[b]++ == 0 || x > farthest_in[b]) {
+        farthest_in[b] = x;
+        farthest_row_in[b] = v;
       }
-      const double h = d.z_at(v, x) - floor_z_F;
-      if (h < p.min_height_m || h > p.max_height_m) continue;
-      const auto b = static_cast<std::size_t>(x / bin);
+      const float z = rise[static_cast<std::size_t>(v)] * x;
+      if (z < band_lo || z > band_hi) continue;
       if (count[b]++ == 0 || x < nearest[b]) {
         nearest[b] = x;
         nearest_row[b] = v;

@@ -56,13 +56,18 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
   out.assign(static_cast<std::size_t>(d.width), ColumnBoundary{});
   std::vector<float> column;
   column.reserve(static_cast<std::size_t>(d.height));
+  // Per row, the height above F per metre of forward distance (z_at(v, x) = rise[v] x).
+  std::vector<float> rise(static_cast<std::size_t>(d.height));
+  for (int v = 0; v < d.height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(d.z_at(v, 1.0));
+  const auto max_range = static_cast<float>(p.max_range_m);
+  const auto band_lo = static_cast<float>(floor_z_F + p.floor_height_m), band_hi = static_cast<float>(floor_z_F + p.ceiling_height_m);
   for (int u = 0; u < d.width; ++u) {
     column.clear();
+    const float* x_col = d.x_m.data() + u;
     for (int v = 0; v < d.height; ++v) {
-      const float x = d.at(u, v);
-      if (x <= 0.0f || x > p.max_range_m) continue;
-      const double h = d.z_at(v, x) - floor_z_F;
-      if (h < p.floor_height_m || h > p.ceiling_height_m) continue;
+      const float x = x_col[static_cast<std::ptrdiff_t>(v) * d.width];
+      const float z = rise[static_cast<std::size_t>(v)] * x;
+      if (x <= 0.0f || x > max_range || z < band_lo || z > band_hi) continue;
       column.push_back(x);
     }
     if (column.empty()) continue;

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -102,13 +102,25 @@ struct ProjectedRow {
   const float *rx, *ry, *rz, *la, *lb, *lc;
   float ox, oy, oz, fx, fy, cx, cy;
   int W, H, dump;
+  std::uint32_t id, id_mask;  // the sensor, in the key's low bits
 };
 
-// Each pixel's point in F (the LUT applied), its I_D cell (dump: none) and forward distance.
+// A fused cell's key: the point's forward distance x (> 0) as float bits, whose order as
+// integers is the order of the distances, with the sensor's index in the lowest bits (a
+// relative change of 2^-23 per bit, a micrometre at 10 m). The nearest point is the smallest
+// key: one branch-free min per point, where a compare and two stores mispredicted.
+constexpr std::uint32_t kEmptyKey = 0x7F800000U;  // +inf
+inline std::uint32_t fused_key(float x, std::uint32_t id, std::uint32_t id_mask) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return (bits & ~id_mask) | id;
+}
+
+// Each pixel's point in F (the LUT applied), its I_D cell (dump: none) and key.
 // Branch-free, so it vectorises; compiled for AVX2 as well as the baseline, the CPU choosing at
 // load time (GCC function multi-versioning).
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void project_row(const ProjectedRow& r, int n, float* __restrict row_x,
-                                                                           int* __restrict row_cell) {
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void project_row(const ProjectedRow& r, int n,
+                                                                           std::uint32_t* __restrict row_key, int* __restrict row_cell) {
   const std::uint16_t* __restrict mm = r.mm;
   const float* __restrict rx = r.rx;
   const float* __restrict ry = r.ry;
@@ -120,6 +132,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void project_row(con
   const float ox = r.ox, oy = r.oy, oz = r.oz, fx = r.fx, fy = r.fy, cx = r.cx, cy = r.cy;
   const auto Wf = static_cast<float>(r.W), Hf = static_cast<float>(r.H);
   const int W = r.W, dump = r.dump;
+  const std::uint32_t id = r.id, id_mask = r.id_mask;
   for (int j = 0; j < n; ++j) {
     float z = 1e-3f * static_cast<float>(mm[j * stride]);
     z *= (la[j] * z + lb[j]) * z + lc[j];  // X*, Y*, Z* = K (X, Y, Z), eq. (1)
@@ -136,7 +149,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void project_row(con
     vc = vc < Hf - 1.0f ? vc : Hf - 1.0f;
     const int cell = static_cast<int>(vc) * W + static_cast<int>(uc);
     row_cell[j] = in ? cell : dump;
-    row_x[j] = px;
+    row_key[j] = fused_key(px, id, id_mask);
   }
 }
 
@@ -150,10 +163,10 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
   // Fused into a private buffer one cell longer than I_D: a point that misses
   // I_D (no return, behind F, off the image) is sent to the last cell, so the
   // loop has no unpredictable branch; empty cells hold +inf until the copy out.
-  nearest_.assign(cells + 1, std::numeric_limits<float>::infinity());
-  winner_.assign(cells + 1, 0);
-  float* const nearest = nearest_.data();
-  std::uint8_t* const winner = winner_.data();
+  keys_.assign(cells + 1, kEmptyKey);
+  std::uint32_t* const keys = keys_.data();
+  std::uint32_t id_mask = 0;  // enough low bits for every sensor's index
+  while (id_mask + 1 < sensors_.size()) id_mask = 2 * id_mask + 1;
   const auto fx = static_cast<float>(template_.fx_px);
   const auto fy = static_cast<float>(template_.fy_px);
   const auto cx = static_cast<float>(template_.cx_px) + 0.5f;  // + 0.5: truncation rounds to the nearest column
@@ -168,12 +181,12 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
       ++rejected_;
       continue;
     }
-    const auto id = static_cast<std::uint8_t>(k);
+    const auto id = static_cast<std::uint32_t>(k);
     const float ox = s.origin_F.x(), oy = s.origin_F.y(), oz = s.origin_F.z();
     const int n = s.cols;
-    row_x_.resize(static_cast<std::size_t>(n));
+    row_key_.resize(static_cast<std::size_t>(n));
     row_cell_.resize(static_cast<std::size_t>(n));
-    float* const row_x = row_x_.data();
+    std::uint32_t* const row_key = row_key_.data();
     int* const row_cell = row_cell_.data();
     std::size_t first = 0;  // this row's first fused pixel
     for (int v = 0; v < s.height; v += stride, first += static_cast<std::size_t>(n)) {
@@ -185,21 +198,23 @@ void WarpFuse::fuse(const std::vector<const DepthImage*>& frames, FusedDepth& ou
       const float* lb = &s.b[first];
       const float* lc = &s.c[first];
       // Project the row, then keep the nearest point per cell.
-      project_row(ProjectedRow{mm, stride, rx, ry, rz, la, lb, lc, ox, oy, oz, fx, fy, cx, cy, W, H, dump}, n, row_x, row_cell);
+      project_row(ProjectedRow{mm, stride, rx, ry, rz, la, lb, lc, ox, oy, oz, fx, fy, cx, cy, W, H, dump, id, id_mask}, n, row_key,
+                  row_cell);
       for (int j = 0; j < n; ++j) {
         const int i = row_cell[j];
-        if (row_x[j] < nearest[i]) {
-          nearest[i] = row_x[j];
-          winner[i] = id;
-        }
+        keys[i] = std::min(keys[i], row_key[j]);
       }
     }
   }
   float* const x = out.x_m.data();
   std::uint8_t* const who = out.sensor.data();
-  for (std::size_t i = 0; i < cells; ++i) {
-    x[i] = nearest[i] == std::numeric_limits<float>::infinity() ? 0.0f : nearest[i];
-    who[i] = winner[i];
+  const std::uint32_t* const key = keys;
+  for (std::size_t i = 0; i < cells; ++i) {  // branch-free, so it vectorises
+    const std::uint32_t bits = key[i] & ~id_mask;
+    float nearest;
+    std::memcpy(&nearest, &bits, sizeof nearest);
+    x[i] = key[i] == kEmptyKey ? 0.0f : nearest;
+    who[i] = static_cast<std::uint8_t>(key[i] & id_mask);
   }
 }
 

@@ -82,9 +82,8 @@ class WarpFuse {
   FusedImageParams params_;
   std::vector<SensorRays> sensors_;
   FusedDepth template_;
-  std::vector<float> nearest_;          // W*H + 1: +inf where empty; the last cell takes every invalid point
-  std::vector<std::uint8_t> winner_;    // W*H + 1: which sensor's point is nearest_
-  std::vector<float> row_x_;            // one sensor row's points: forward distance, target cell
+  std::vector<std::uint32_t> keys_;     // W*H + 1: the nearest point's key (distance and sensor); the last cell takes every invalid point
+  std::vector<std::uint32_t> row_key_;  // one sensor row's points: key, target cell
   std::vector<int> row_cell_;
   std::uint64_t rejected_{0};
 };
