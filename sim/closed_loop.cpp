@@ -151,10 +151,12 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
       g.clear_opening.empty() ? Eigen::Vector2d(0.0, 0.0) : Eigen::Vector2d(0.0, g.clear_opening.centroid_m().y());
   SimulatedUser user(s, true_centre.y(), params.user);
   {
-    // The user sees the furniture and the door leaves (the walls it handles by aiming at the opening).
-    std::vector<Polygon2> seen;
+    // The user sees the furniture and the door leaves, and steers round them; the walls and the
+    // door's frame it handles by aiming at the opening, but it does not turn or back into them.
+    std::vector<Polygon2> seen, structure;
     for (const auto& part : g.parts) {
-      if (part.is_floor || (part.name.rfind("door_leaf", 0) != 0 && part.name.rfind("clutter", 0) != 0)) continue;
+      if (part.is_floor) continue;
+      const bool steered_round = part.name.rfind("door_leaf", 0) == 0 || part.name.rfind("clutter", 0) == 0;
       const Eigen::Vector2d h = 0.5 * part.size_m.head<2>();
       const double radius = part.shape == worlds::Part::Shape::kCylinder ? part.size_m.x() : 0.0;
       std::vector<Eigen::Vector2d> corners;
@@ -164,9 +166,9 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
           corners.push_back((part.T_world_part * corner).head<2>());
         }
       }
-      seen.push_back(Polygon2::convex_hull(corners));
+      (steered_round ? seen : structure).push_back(Polygon2::convex_hull(corners));
     }
-    user.set_obstacles(std::move(seen), chair.footprint);
+    user.set_obstacles(std::move(seen), chair.footprint, std::move(structure));
   }
   // Odometry starts at the identity where the chair starts: odom = world moved to the start pose.
   const Transform2<frame::World, frame::Odom> T_world_odom(s.chair.x_m, s.chair.y_m, s.chair.yaw_deg * std::numbers::pi / 180.0);

@@ -35,7 +35,7 @@ bool SimulatedUser::room_behind(const Transform2<frame::World, frame::Vehicle>& 
                                 const std::vector<Eigen::Vector2d>& pedestrians) const {
   constexpr double kStep_m = 0.1;
   const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
-  return !touches(pose.x() - kStep_m * c, pose.y() - kStep_m * s, pose.yaw_rad) && !someone_behind(pose, pedestrians);
+  return !touches_anything(pose.x() - kStep_m * c, pose.y() - kStep_m * s, pose.yaw_rad) && !someone_behind(pose, pedestrians);
 }
 
 bool SimulatedUser::start_back_off(double t, const Transform2<frame::World, frame::Vehicle>& pose,
@@ -51,8 +51,10 @@ bool SimulatedUser::start_back_off(double t, const Transform2<frame::World, fram
   return true;
 }
 
-void SimulatedUser::set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint) {
+void SimulatedUser::set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint,
+                                  std::vector<Polygon2> structure_world) {
   obstacles_ = std::move(obstacles_world);
+  structure_ = std::move(structure_world);
   chair_footprint_ = chair_footprint;
 }
 
@@ -98,8 +100,15 @@ bool SimulatedUser::touches(double x, double y, double yaw_rad) const {
   return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Polygon2& o) { return fp.intersects(o); });
 }
 
+bool SimulatedUser::touches_anything(double x, double y, double yaw_rad) const {
+  if (touches(x, y, yaw_rad)) return true;
+  if (structure_.empty() || chair_footprint_.empty()) return false;
+  const Polygon2 fp = footprint_at(chair_footprint_, x, y, yaw_rad);
+  return std::any_of(structure_.begin(), structure_.end(), [&](const Polygon2& o) { return fp.intersects(o); });
+}
+
 bool SimulatedUser::turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const {
-  return touches(pose.x(), pose.y(), pose.yaw_rad + dyaw);
+  return touches_anything(pose.x(), pose.y(), pose.yaw_rad + dyaw);
 }
 
 void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::Vehicle>& pose, bus::CanBus& bus,

@@ -68,7 +68,10 @@ class SimulatedUser {
 
   // What the user sees and steers round while driving (world footprints of furniture and door
   // leaves), and the chair's footprint (vehicle frame). None set: the user steers round nothing.
-  void set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint);
+  // structure_world: the walls and the door's frame, which the user does not steer round (it aims
+  // at the opening) but never turns on the spot or backs into.
+  void set_obstacles(std::vector<Polygon2> obstacles_world, const Polygon2& chair_footprint,
+                     std::vector<Polygon2> structure_world = {});
 
   const bus::Display& display() const { return display_; }
   bool gave_up() const { return gave_up_; }
@@ -87,7 +90,7 @@ class SimulatedUser {
   // Starts backing off (false if the user may not: head array, none left, or no room behind).
   bool start_back_off(double t_s, const Transform2<frame::World, frame::Vehicle>& pose,
                       const std::vector<Eigen::Vector2d>& pedestrians, bool then_line_up);
-  // Whether one more step straight back from pose is clear of what the user sees.
+  // Whether one more step straight back from pose is clear of what the user sees, walls included.
   bool room_behind(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
   // 0 if driving on straight along yaw_rad is clear; else +1 / -1: the obstacle ahead is to the
   // left / right of the chair.
@@ -97,9 +100,12 @@ class SimulatedUser {
   bool way_clear(const Transform2<frame::World, frame::Vehicle>& pose, const Eigen::Vector2d& to) const;
   // Whether the chair's footprint at (x, y, yaw) (world) touches an obstacle it sees.
   bool touches(double x, double y, double yaw_rad) const;
-  // Whether the chair's footprint, turned on the spot by dyaw, touches an obstacle.
+  // Whether the chair's footprint at (x, y, yaw) touches an obstacle, a wall or the door's frame.
+  bool touches_anything(double x, double y, double yaw_rad) const;
+  // Whether the chair's footprint, turned on the spot by dyaw, touches an obstacle, a wall or the frame.
   bool turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const;
   std::vector<Polygon2> obstacles_;
+  std::vector<Polygon2> structure_;
   Polygon2 chair_footprint_;
 
   worlds::UserParams user_;

@@ -253,6 +253,20 @@ TEST(ClosedLoop, AGapBetweenFurnitureInFrontOfAWallIsNoDoor) {
   EXPECT_EQ(r.contacts, 0) << r.detail;
 }
 
+// paper_00477 and 00860 of seed 1 (the tenth session's 1,000-door run): the stack stopped the
+// chair in and in front of a narrow doorway (path blocked), and the simulated user, back in
+// control, turned on the spot to face the door or steer off the leaf and swung the chair into
+// the casing: it checked its turns only against the furniture and leaves, not the walls and the
+// frame. It must not touch them.
+TEST(ClosedLoop, TheSimulatedUserDoesNotTurnTheChairIntoTheDoorFrame) {
+  for (const int index : {477, 860}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, index);
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+    EXPECT_NE(r.outcome, Outcome::kCollision) << s.name << ": " << r.detail;
+  }
+}
+
 // paper_00030 and 00169 of seed 2: a door whose leaf, swung towards the chair, is seen at a grazing
 // angle and returns only sparse pixels. With a boundary made at 15 % of the band I_D sees (not
 // 30 %), the stack measured these doors differently and drove the chair into the leaf, both times
