@@ -296,7 +296,6 @@ struct FrameConstants {
   float distortion_scale, synthetic_gain;
   std::int32_t last_level;
   const std::int32_t* level_mm;
-  const float* redwood;
   const float* redwood_bins;          // this row's: 5 rows of w, bin k of pixel u at [k * w + u]
   int width;
   const float* pattern;               // this row's
