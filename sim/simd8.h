@@ -1,10 +1,9 @@
 #pragma once
 // Eight lanes at a time in GCC's vector extensions, for the simulator's per-pixel loops (the
-// structured-light model, the rasteriser's resolve): two SSE registers on baseline x86-64, one
-// AVX2 register in a function built with __attribute__((target_clones("arch=x86-64-v3",
-// "default"))), the CPU choosing at load time. Comparisons give lane masks (-1 / 0) and
-// `mask ? a : b` selects per lane, so feature switches become selects, not branches. Table
-// lookups are per lane (GCC emits scalar loads).
+// structured-light model): two SSE registers on baseline x86-64, one AVX2 register in a function
+// marked COPILOT_AVX2_CLONE (stack/core/cpu_dispatch.h), the CPU choosing at load time; NEON
+// registers on ARM. Comparisons give lane masks (-1 / 0) and `mask ? a : b` selects per lane, so
+// feature switches become selects, not branches. Table lookups are per lane (scalar loads).
 //
 // The 32-byte vectors pass only between inlined functions of the including file, compiled for
 // the baseline and for AVX2 alike: no ABI is crossed, so GCC's ABI note is silenced for it.

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "sim/simd8.h"
+#include "stack/core/cpu_dispatch.h"
 #include "stack/core/rng.h"
 #include "stack/core/yaml_params.h"
 
@@ -410,7 +411,7 @@ template <DistortionModel D>
 
 // Compiled for AVX2 as well as the baseline, the one chosen at load time (GCC function multi-versioning).
 #define COPILOT_MODEL_ROW(NAME, KIND)                                                                                 \
-  __attribute__((target_clones("arch=x86-64-v3", "default"))) void NAME(                                            \
+  COPILOT_AVX2_CLONE void NAME(                                            \
       const FrameConstants& c, const float* z, const float* inv_z, const std::uint8_t* mat, const std::uint8_t* cos255, \
       const std::uint8_t* lit, std::uint32_t first_pixel, int w, std::uint16_t* out) {                                \
     model_row_impl<KIND>(c, z, inv_z, mat, cos255, lit, first_pixel, w, out);                                        \
@@ -447,7 +448,7 @@ void model_scattered(const FrameConstants& c, const RenderedView& view, const fl
 
 // Flags the pixels of a row at a depth discontinuity: a neighbour (4-connected) that differs by
 // more than the threshold, or has no return; off the image there is no neighbour.
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void flag_edges(const float* up, const float* row,
+COPILOT_AVX2_CLONE void flag_edges(const float* up, const float* row,
                                                                           const float* down, int w, float thr_m,
                                                                           float thr_k, std::uint8_t* edge) {
   const auto flag = [&](int u, float left, float right) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "stack/core/cpu_dispatch.h"
 #include "stack/core/yaml_params.h"
 
 namespace copilot {
@@ -119,7 +120,7 @@ inline std::uint32_t fused_key(float x, std::uint32_t id, std::uint32_t id_mask)
 // Each pixel's point in F (the LUT applied), its I_D cell (dump: none) and key.
 // Branch-free, so it vectorises; compiled for AVX2 as well as the baseline, the CPU choosing at
 // load time (GCC function multi-versioning).
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void project_row(const ProjectedRow& r, int n,
+COPILOT_AVX2_CLONE void project_row(const ProjectedRow& r, int n,
                                                                            std::uint32_t* __restrict row_key, int* __restrict row_cell) {
   const std::uint16_t* __restrict mm = r.mm;
   const float* __restrict rx = r.rx;
