@@ -32,13 +32,10 @@ template <class V, class T>
   std::memcpy(p, &v, sizeof v);
 }
 [[gnu::always_inline]] inline VI load_bytes(const std::uint8_t* p) { return __builtin_convertvector(load<VB>(p), VI); }
-// Stores the low byte of each lane.
-[[gnu::always_inline]] inline void store_bytes(std::uint8_t* p, VI v) { store(p, __builtin_convertvector(v, VB)); }
 [[gnu::always_inline]] inline VF vmin(VF a, VF b) { return a < b ? a : b; }
 [[gnu::always_inline]] inline VF vmax(VF a, VF b) { return a > b ? a : b; }
 [[gnu::always_inline]] inline VF vabs(VF a) { return vmax(a, -a); }
 [[gnu::always_inline]] inline VF to_float(VI v) { return __builtin_convertvector(v, VF); }
 [[gnu::always_inline]] inline VI to_int(VF v) { return __builtin_convertvector(v, VI); }  // truncates towards 0
-[[gnu::always_inline]] inline VF splat(float x) { return VF{} + x; }
 
 }  // namespace copilot::sim::simd8

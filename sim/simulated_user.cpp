@@ -94,17 +94,21 @@ bool SimulatedUser::way_clear(const Transform2<frame::World, frame::Vehicle>& po
   return true;
 }
 
+namespace {
+bool any_intersects(const Polygon2& footprint, const std::vector<Polygon2>& parts) {
+  return std::any_of(parts.begin(), parts.end(), [&](const Polygon2& o) { return footprint.intersects(o); });
+}
+}  // namespace
+
 bool SimulatedUser::touches(double x, double y, double yaw_rad) const {
   if (obstacles_.empty() || chair_footprint_.empty()) return false;
-  const Polygon2 fp = footprint_at(chair_footprint_, x, y, yaw_rad);
-  return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Polygon2& o) { return fp.intersects(o); });
+  return any_intersects(footprint_at(chair_footprint_, x, y, yaw_rad), obstacles_);
 }
 
 bool SimulatedUser::touches_anything(double x, double y, double yaw_rad) const {
-  if (touches(x, y, yaw_rad)) return true;
-  if (structure_.empty() || chair_footprint_.empty()) return false;
+  if (chair_footprint_.empty()) return false;
   const Polygon2 fp = footprint_at(chair_footprint_, x, y, yaw_rad);
-  return std::any_of(structure_.begin(), structure_.end(), [&](const Polygon2& o) { return fp.intersects(o); });
+  return any_intersects(fp, obstacles_) || any_intersects(fp, structure_);
 }
 
 bool SimulatedUser::turn_touches(const Transform2<frame::World, frame::Vehicle>& pose, double dyaw) const {

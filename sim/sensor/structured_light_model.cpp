@@ -404,8 +404,7 @@ template <DistortionModel D>
       px.pattern = load<VF>(c.pattern + u);
     }
     px.field = load<VF>(c.field + u);
-    const VS mm = __builtin_convertvector(model8<D>(c, px), VS);
-    std::memcpy(out + u, &mm, sizeof mm);
+    store(out + u, __builtin_convertvector(model8<D>(c, px), VS));
   }
 }
 
@@ -421,11 +420,11 @@ COPILOT_MODEL_ROW(model_row_redwood, DistortionModel::kRedwood)
 COPILOT_MODEL_ROW(model_row_synthetic, DistortionModel::kSynthetic)
 #undef COPILOT_MODEL_ROW
 
-// Up to eight pixels anywhere in the frame (the edge pixels whose depth an artefact moved), with
-// their depth z; `count` lanes are written to out_mm.
+// Up to eight pixels of the row the constants are set for (its edge pixels whose depth an
+// artefact moved, its last w % 8), at frame indices `pixel` and columns `u`, with their depth z;
+// `count` lanes are written to out_mm.
 template <DistortionModel D>
-void model_scattered(const FrameConstants& c, const RenderedView& view, const float* pattern,
-                     const std::uint32_t* pixel, const int* u, const float* z, int count, std::int32_t* out_mm) {
+void model_scattered(const FrameConstants& c, const RenderedView& view, const std::uint32_t* pixel, const int* u, const float* z, int count, std::int32_t* out_mm) {
   Pixels8 px{};
   px.z = VF{};  // unused lanes: no return
   px.inv_z = VF{};
@@ -439,7 +438,7 @@ void model_scattered(const FrameConstants& c, const RenderedView& view, const fl
     px.lit[l] = view.lit[i];
     if (c.redwood_bins)
       for (int k = 0; k < 5; ++k) px.bins[k][l] = c.redwood_bins[k * c.width + u[l]];
-    if (pattern) px.pattern[l] = pattern[i];
+    if (c.pattern) px.pattern[l] = c.pattern[u[l]];
     px.field[l] = c.field[u[l]];
   }
   const VI mm = model8<D>(c, px);
@@ -468,12 +467,11 @@ COPILOT_AVX2_CLONE void flag_edges(const float* up, const float* row,
     const VF z = load<VF>(row + u);
     const auto dz = [&z](VF n) {
       const VF diff = n - z;
-      return n > 0.0f ? vmax(diff, -diff) : VF{} + 1e9f;
+      return n > 0.0f ? vabs(diff) : VF{} + 1e9f;
     };
     const VF worst = vmax(vmax(dz(load<VF>(row + u - 1)), dz(load<VF>(row + u + 1))), vmax(dz(load<VF>(up + u)), dz(load<VF>(down + u))));
     const VI flagged = (z > 0.0f) & (worst > thr_m + thr_k * z);
-    const VB bytes = __builtin_convertvector(flagged & 1, VB);
-    std::memcpy(edge + u, &bytes, sizeof bytes);
+    store(edge + u, __builtin_convertvector(flagged & 1, VB));
   }
   for (; u + 1 < w; ++u) edge[u] = flag(u, row[u - 1], row[u + 1]);
 }
@@ -545,7 +543,6 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   const auto scattered = p.distortion == DistortionModel::kRedwood     ? model_scattered<DistortionModel::kRedwood>
                          : p.distortion == DistortionModel::kSynthetic ? model_scattered<DistortionModel::kSynthetic>
                                                                        : model_scattered<DistortionModel::kNone>;
-  const float* pattern = t.pattern.empty() ? nullptr : t.pattern.data();
   // Pixels modelled apart from their row's blocks (an edge artefact moved their depth, or they are
   // past the row's last whole block of eight), in batches of eight.
   std::uint32_t batch_pixel[kLanes];
@@ -555,7 +552,7 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   int batched = 0;
   const auto flush = [&] {
     if (batched == 0) return;
-    scattered(c, view, pattern, batch_pixel, batch_u, batch_z, batched, batch_mm);
+    scattered(c, view, batch_pixel, batch_u, batch_z, batched, batch_mm);
     for (int l = 0; l < batched; ++l) out.mm[batch_pixel[l]] = static_cast<std::uint16_t>(batch_mm[l]);
     batched = 0;
   };

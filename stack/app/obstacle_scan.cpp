@@ -38,9 +38,7 @@ void obstacle_scan(const FusedDepth& d, double floor_z_F, const ObstacleScanPara
   std::vector<int> any_count(static_cast<std::size_t>(bins));  // every return, floor included
   std::vector<float> farthest_in(static_cast<std::size_t>(bins));
   std::vector<int> farthest_row_in(static_cast<std::size_t>(bins));
-  // Per row, the height above F per metre of forward distance (z_at(v, x) = rise[v] x).
-  std::vector<float> rise(static_cast<std::size_t>(d.height));
-  for (int v = 0; v < d.height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(d.z_at(v, 1.0));
+  const std::vector<float> rise = d.rise_per_row();  // a division per row, not per pixel
   const auto max_range = static_cast<float>(p.max_range_m);
   const auto inv_bin = static_cast<float>(1.0 / bin);
   const auto band_lo = static_cast<float>(floor_z_F + p.min_height_m), band_hi = static_cast<float>(floor_z_F + p.max_height_m);

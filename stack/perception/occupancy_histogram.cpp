@@ -56,9 +56,7 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
   out.assign(static_cast<std::size_t>(d.width), ColumnBoundary{});
   std::vector<float> column;
   column.reserve(static_cast<std::size_t>(d.height));
-  // Per row, the height above F per metre of forward distance (z_at(v, x) = rise[v] x).
-  std::vector<float> rise(static_cast<std::size_t>(d.height));
-  for (int v = 0; v < d.height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(d.z_at(v, 1.0));
+  const std::vector<float> rise = d.rise_per_row();  // a division per row, not per pixel
   const auto max_range = static_cast<float>(p.max_range_m);
   const auto band_lo = static_cast<float>(floor_z_F + p.floor_height_m), band_hi = static_cast<float>(floor_z_F + p.ceiling_height_m);
   for (int u = 0; u < d.width; ++u) {

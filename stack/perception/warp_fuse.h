@@ -45,6 +45,12 @@ struct FusedDepth {
   // The lateral (y) and vertical (z) F coordinates of pixel (u, v) at forward distance x.
   double y_at(int u, double x) const { return -(u - cx_px) / fx_px * x; }
   double z_at(int v, double x) const { return -(v - cy_px) / fy_px * x; }
+  // Per row, the vertical F coordinate per metre of forward distance: z_at(v, x) = rise[v] x.
+  std::vector<float> rise_per_row() const {
+    std::vector<float> rise(static_cast<std::size_t>(height));
+    for (int v = 0; v < height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(z_at(v, 1.0));
+    return rise;
+  }
   // The pixel column through lateral offset y at forward distance x (may be off the image).
   double column_of(double x, double y) const { return cx_px - fx_px * y / x; }
 };
