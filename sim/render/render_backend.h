@@ -30,7 +30,8 @@ inline DepthIntrinsics projector_intrinsics(const DepthIntrinsics& camera) {
 }
 
 // Shadow test tolerance: a point is lit if its projector depth is within this of the projector's nearest surface.
-inline float shadow_tolerance_m(float z_projector_m) { return 0.01f + 0.02f * z_projector_m; }
+constexpr float kShadowTolerance_m = 0.01f, kShadowTolerancePerM = 0.02f;
+inline float shadow_tolerance_m(float z_projector_m) { return kShadowTolerance_m + kShadowTolerancePerM * z_projector_m; }
 
 class RenderBackend {
  public:

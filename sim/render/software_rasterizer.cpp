@@ -13,9 +13,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "sim/render/render_backend.h"
+#include "sim/simd8.h"
+#include "stack/core/cpu_dispatch.h"
 
 namespace copilot::sim {
 namespace {
@@ -161,6 +164,70 @@ void rasterise(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::
   if (count == 4) scan_triangle<with_ids>(img[0], img[2], img[3], A, B, C, id, pass);
 }
 
+// The resolve's per-pixel arithmetic that needs no triangle: depth, and the projector's shadow
+// test (the point in the projector's frame, its nearest texel there, and whether it is the
+// projector's nearest surface). Branch-free, so it vectorises; the texel is the one gather.
+struct ShadowInputs {
+  const std::int32_t* tri;  // the camera pass's triangle per pixel, -1 where nothing
+  const float* inv_z;       // the camera pass's inverse depth
+  const float* p_inv_z;     // the projector pass's (nullptr: no projector, every hit lit)
+  const float* x_of_u;
+  const float* y_of_v;
+  int w, h;
+  float ox, oy, oz;          // the projector in the camera's optical frame
+  float pfx, pfy, pcx, pcy;  // its intrinsics, + 0.5 on the centre: truncation is the nearest texel
+};
+
+// Eight pixels from row `row`'s column u on (full: all eight; else the row's last w - u < 8, the
+// other lanes misses, not stored).
+template <bool full>
+[[gnu::always_inline]] inline void resolve8(const ShadowInputs& in, std::size_t row, int u, float y, float* __restrict z_out,
+                                            float* __restrict inv_z_out, std::uint8_t* __restrict lit_out) {
+  using namespace simd8;
+  const std::size_t n = full ? kLanes : static_cast<std::size_t>(in.w - u);
+  const std::size_t i = row + static_cast<std::size_t>(u);
+  VI id = VI{} - 1;
+  VF iz = VF{} + 1.0f, x{};
+  std::memcpy(&id, in.tri + i, sizeof(std::int32_t) * n);
+  std::memcpy(&iz, in.inv_z + i, sizeof(float) * n);
+  std::memcpy(&x, in.x_of_u + u, sizeof(float) * n);
+  const VI hit = id >= 0;
+  const VF z = 1.0f / iz;  // no-hit pixels hold 1/far, never 0
+  const VF z_hit = hit ? z : VF{};
+  const VF iz_hit = hit ? iz : VF{};
+  VI lit = hit;
+  if (in.p_inv_z) {
+    // The point in the projector's frame, its nearest texel there (truncation is floor where it
+    // is used, fu, fv >= 0; elsewhere texel 0 is read and ignored), and whether it is the
+    // projector's nearest surface (where the projector sees nothing, its depth is the far plane,
+    // beyond every camera pixel).
+    const VF px = x * z - in.ox, py = y * z - in.oy, pz = z - in.oz;
+    const VF r = 1.0f / vmax(pz, VF{} + 1e-6f);
+    const VF fu = in.pfx * px * r + in.pcx;
+    const VF fv = in.pfy * py * r + in.pcy;
+    const VI on = hit & (pz > 0.0f) & (fu >= 0.0f) & (fv >= 0.0f) & (fu < static_cast<float>(in.w)) & (fv < static_cast<float>(in.h));
+    const VI ti = on ? to_int(fv) * in.w + to_int(fu) : VI{};
+    VF texel;
+    for (int l = 0; l < kLanes; ++l) texel[l] = in.p_inv_z[ti[l]];
+    lit = on & (pz <= 1.0f / texel + (kShadowTolerance_m + kShadowTolerancePerM * pz));  // shadow_tolerance_m, per lane
+  }
+  std::memcpy(z_out + i, &z_hit, sizeof(float) * n);
+  std::memcpy(inv_z_out + i, &iz_hit, sizeof(float) * n);
+  const VB lit_bytes = __builtin_convertvector(lit & 1, VB);
+  std::memcpy(lit_out + i, &lit_bytes, n);
+}
+
+COPILOT_AVX2_CLONE void resolve_depth_and_shadow(const ShadowInputs& in, float* __restrict z_out, float* __restrict inv_z_out,
+                                                 std::uint8_t* __restrict lit_out) {
+  for (int v = 0; v < in.h; ++v) {
+    const float y = in.y_of_v[v];
+    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.w);
+    int u = 0;
+    for (; u + simd8::kLanes <= in.w; u += simd8::kLanes) resolve8<true>(in, row, u, y, z_out, inv_z_out, lit_out);
+    if (u < in.w) resolve8<false>(in, row, u, y, z_out, inv_z_out, lit_out);
+  }
+}
+
 class SoftwareBackend final : public RenderBackend {
  public:
   explicit SoftwareBackend(const SceneMesh& mesh) : mesh_(mesh) {}
@@ -220,70 +287,31 @@ void SoftwareBackend::render(const std::vector<DrawItem>& items, const RenderReq
     }
   }
 
-  const auto pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.resize(w, h);
-  // Local restrict pointers: the byte stores below could otherwise alias every member and input.
+  resolve_depth_and_shadow({camera_.tri.data(), camera_.inv_z.data(), req.projector ? projector_.inv_z.data() : nullptr,
+                            rays_.x_of_u.data(), rays_.y_of_v.data(), w, h, static_cast<float>(o.x()), static_cast<float>(o.y()),
+                            static_cast<float>(o.z()), static_cast<float>(pin.fx_px), static_cast<float>(pin.fy_px),
+                            static_cast<float>(pin.cx_px) + 0.5f, static_cast<float>(pin.cy_px) + 0.5f},
+                           out.z_m.data(), out.inv_z.data(), out.lit.data());
+  // Surface: the nearest triangle's material and |cos incidence| (branch-free: a miss reads surface 0
+  // and is zeroed).
+  if (surfaces_.empty()) surfaces_.push_back({0.0f, 0.0f, 0.0f, 0});
   const std::int32_t* __restrict tri = camera_.tri.data();
-  const float* __restrict inv_z = camera_.inv_z.data();
-  float* __restrict z_out = out.z_m.data();
-  float* __restrict inv_z_out = out.inv_z.data();
   std::uint8_t* __restrict material = out.material.data();
   std::uint8_t* __restrict cos_out = out.cos_incidence.data();
-  std::uint8_t* __restrict lit_out = out.lit.data();
   const float* __restrict x_of_u = rays_.x_of_u.data();
   const float* __restrict inv_norm = rays_.inv_norm.data();
   const Surface* __restrict surfaces = surfaces_.data();
-  const float* __restrict p_inv_z = projector_.inv_z.data();
-  const bool projector = req.projector;
-
-  // Depth: branch-free, so it vectorises (no-hit pixels hold 1/far, never 0).
-  for (std::size_t i = 0; i < pixels; ++i) {
-    const bool hit = tri[i] >= 0;
-    const float iz = inv_z[i];
-    z_out[i] = hit ? 1.0f / iz : 0.0f;
-    inv_z_out[i] = hit ? iz : 0.0f;
-  }
-  // Surface: the nearest triangle's material and |cos incidence|; the projector's shadow test.
-  const auto ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
-  const auto pfx = static_cast<float>(pin.fx_px), pfy = static_cast<float>(pin.fy_px);
-  const auto pcx = static_cast<float>(pin.cx_px) + 0.5f, pcy = static_cast<float>(pin.cy_px) + 0.5f;
-  const auto wf = static_cast<float>(w), hf = static_cast<float>(h);
   for (int v = 0; v < h; ++v) {
     const float y = rays_.y_of_v[static_cast<std::size_t>(v)];
     const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
     for (int u = 0; u < w; ++u) {
       const std::size_t i = row + static_cast<std::size_t>(u);
       const std::int32_t id = tri[i];
-      if (id < 0) {
-        material[i] = 0;
-        cos_out[i] = 0;
-        lit_out[i] = 0;
-        continue;
-      }
-      const Surface s = surfaces[id];
-      const float x = x_of_u[u];
-      material[i] = s.material;
-      const float c = std::min(1.0f, std::abs(s.nx * x + s.ny * y + s.nz) * inv_norm[i]);
-      cos_out[i] = static_cast<std::uint8_t>(c * 255.0f + 0.5f);
-      if (!projector) {
-        lit_out[i] = 1;
-        continue;
-      }
-      // The point in the projector's frame, its texel there, and whether it is the projector's nearest surface.
-      const float z = z_out[i];
-      const float px = x * z - ox, py = y * z - oy, pz = z - oz;
-      // Nearest texel: for the in-range test below, truncation is floor (it is only taken for fu, fv >= 0).
-      const float r = 1.0f / pz;
-      const float fu = pfx * px * r + pcx;
-      const float fv = pfy * py * r + pcy;
-      std::uint8_t lit = 0;
-      if (pz > 0.0f && fu >= 0.0f && fv >= 0.0f && fu < wf && fv < hf) {
-        const auto ti = static_cast<std::size_t>(static_cast<int>(fv) * w + static_cast<int>(fu));
-        // Where the projector sees nothing its depth is the far plane, beyond every camera pixel.
-        const float texel = 1.0f / p_inv_z[ti];
-        lit = pz <= texel + shadow_tolerance_m(pz) ? 1 : 0;
-      }
-      lit_out[i] = lit;
+      const Surface s = surfaces[id >= 0 ? id : 0];
+      const float c = std::min(1.0f, std::abs(s.nx * x_of_u[u] + s.ny * y + s.nz) * inv_norm[i]);
+      material[i] = id >= 0 ? s.material : 0;
+      cos_out[i] = id >= 0 ? static_cast<std::uint8_t>(c * 255.0f + 0.5f) : 0;
     }
   }
 }

@@ -67,6 +67,7 @@ struct StructuredLightSensor::Tables {
   std::vector<float> gauss;             // standard normals, looked up by hash
   std::vector<float> redwood;           // 80 x 400
   std::vector<std::uint16_t> redwood_cell;  // per pixel: row_cell * 80 + col_cell
+  std::vector<float> redwood_rows;      // per cell row (80): the Redwood bins of each column's cell (5 rows of w)
   std::vector<float> pattern;           // per pixel: synthetic pattern, unit RMS
   // Smooth noise: a grid of standard normals per frame, interpolated bilinearly with weights
   // normalised to unit variance. Both the weights and their norm separate into a column and a
@@ -77,8 +78,7 @@ struct StructuredLightSensor::Tables {
   std::vector<float> col_weight, row_weight;      // 2 per column / row
   std::vector<float> grid;                        // per frame
   std::vector<std::int32_t> level_mm;   // quantised disparity level k (1/8 px) -> depth in mm (int32: a row gathers it)
-  std::vector<float> row_bins;          // per frame row: the Redwood bins of each pixel (5 x w)
-  std::vector<float> grid_row;          // per frame row: the smooth field at each grid column
+  std::vector<float> grid_field;        // per frame: the grid's rows interpolated along each image row (grid_h x w)
   std::vector<float> field;             // per frame row: the smooth field at each pixel
   std::vector<std::uint8_t> edge;       // per frame row: 1 at a depth discontinuity
 };
@@ -188,6 +188,17 @@ StructuredLightSensor::StructuredLightSensor(const DepthIntrinsics& intr, const 
         const int row = std::min(79, v * 80 / h);
         const int col = std::min(79, u * 80 / w);
         t.redwood_cell[static_cast<std::size_t>(v * w + u)] = static_cast<std::uint16_t>(row * 80 + col);
+      }
+    }
+    // A cell's column depends on u only and its row on v only, so a frame row reads one cell row's bins.
+    const auto wz = static_cast<std::size_t>(w);
+    t.redwood_rows.resize(80 * 5 * wz);
+    for (std::size_t row = 0; row < 80; ++row) {
+      for (std::size_t k = 0; k < 5; ++k) {
+        for (std::size_t u = 0; u < wz; ++u) {
+          const std::size_t col = std::min<std::size_t>(79, u * 80 / wz);
+          t.redwood_rows[(row * 5 + k) * wz + u] = t.redwood[5 * (row * 80 + col) + k];
+        }
       }
     }
   } else if (p.distortion == DistortionModel::kSynthetic) {
@@ -567,35 +578,32 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
   const float hole = static_cast<float>(p.edge_hole_probability) * es;
   const float jit = hole + static_cast<float>(p.jitter_probability) * es;
   const float fly = jit + static_cast<float>(p.flying_probability) * es;
-  t.field.assign(static_cast<std::size_t>(w), 0.0f);  // stays 0 without correlated noise
-  t.edge.resize(static_cast<std::size_t>(w));
+  const auto wz = static_cast<std::size_t>(w);
+  t.field.assign(wz, 0.0f);  // stays 0 without correlated noise
+  t.edge.resize(wz);
   const auto gw = static_cast<std::size_t>(t.grid_w);
-  t.grid_row.resize(gw);
-  t.row_bins.resize(t.redwood.empty() ? 0 : 5 * static_cast<std::size_t>(w));
-  std::size_t bins_row = ~std::size_t{0};
-  float* const grid_row = t.grid_row.data();
+  if (smooth) {  // the field's columns first, once per grid row (grid_h rows, not h): then a row is two rows' blend
+    t.grid_field.resize(static_cast<std::size_t>(t.grid_h) * wz);
+    for (std::size_t j = 0; j < static_cast<std::size_t>(t.grid_h); ++j) {
+      const float* g = &t.grid[j * gw];
+      float* f = &t.grid_field[j * wz];
+      for (std::size_t u = 0; u < wz; ++u) f[u] = t.col_weight[2 * u] * g[t.col_cell[u]] + t.col_weight[2 * u + 1] * g[t.col_cell[u] + 1];
+    }
+  }
+  float* __restrict const field = t.field.data();
+  std::uint8_t* const edge = t.edge.data();
 
   for (int v = 0; v < h; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
-    if (smooth) {  // the field along this row: the grid's rows interpolated, then its columns
-      const std::size_t rc = t.row_cell[static_cast<std::size_t>(v)];
+    const std::size_t row = static_cast<std::size_t>(v) * wz;
+    if (smooth) {  // the field along this row: its two grid rows' fields blended
+      const std::size_t rj = t.row_cell[static_cast<std::size_t>(v)] / gw;
       const float rw0 = t.row_weight[2 * static_cast<std::size_t>(v)], rw1 = t.row_weight[2 * static_cast<std::size_t>(v) + 1];
-      for (std::size_t j = 0; j < gw; ++j) grid_row[j] = rw0 * t.grid[rc + j] + rw1 * t.grid[rc + gw + j];
-      for (std::size_t u = 0; u < static_cast<std::size_t>(w); ++u) {
-        const std::size_t g = t.col_cell[u];
-        t.field[u] = t.col_weight[2 * u] * grid_row[g] + t.col_weight[2 * u + 1] * grid_row[g + 1];
-      }
+      const float* __restrict f0 = &t.grid_field[rj * wz];
+      const float* __restrict f1 = f0 + wz;
+      for (std::size_t u = 0; u < wz; ++u) field[u] = rw0 * f0[u] + rw1 * f1[u];
     }
-    c.field = t.field.data();
-    if (!t.redwood.empty()) {  // the row's bins, per pixel: refreshed where the model's cell row changes
-      const std::size_t cell_row = t.redwood_cell[row] / 80u;
-      if (cell_row != bins_row) {
-        bins_row = cell_row;
-        for (std::size_t k = 0; k < 5; ++k)
-          for (std::size_t u = 0; u < static_cast<std::size_t>(w); ++u) t.row_bins[k * static_cast<std::size_t>(w) + u] = t.redwood[5u * t.redwood_cell[row + u] + k];
-      }
-      c.redwood_bins = t.row_bins.data();
-    }
+    c.field = field;
+    if (!t.redwood.empty()) c.redwood_bins = &t.redwood_rows[t.redwood_cell[row] / 80u * 5 * wz];  // the row's cell row
     c.pattern = t.pattern.empty() ? nullptr : &t.pattern[row];
     const float* z = &view.z_m[row];
     std::uint16_t* o = &out.mm[row];
@@ -607,9 +615,17 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
       // Depth discontinuities: a flagged pixel may take an artefact against the neighbour that differs most.
       const float* up = v > 0 ? z - w : z;
       const float* down = v + 1 < h ? z + w : z;
-      flag_edges(up, z, down, w, thr_m, thr_k, t.edge.data());
+      flag_edges(up, z, down, w, thr_m, thr_k, edge);
       for (int u = 0; u < w; ++u) {
-        if (!t.edge[static_cast<std::size_t>(u)]) continue;
+        if (u + 8 <= w) {  // most of a row is no edge: skip eight unflagged pixels at a time
+          std::uint64_t word;
+          std::memcpy(&word, edge + u, sizeof word);
+          if (word == 0) {
+            u += 7;
+            continue;
+          }
+        }
+        if (!edge[u]) continue;
         const float self = z[u];
         const float zn[4] = {u > 0 ? z[u - 1] : self, u + 1 < w ? z[u + 1] : self, up[u], down[u]};
         float z_other = self;
