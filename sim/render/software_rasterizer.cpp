@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "sim/render/render_backend.h"
-#include "sim/simd8.h"
+#include "stack/core/simd8.h"
 #include "stack/core/cpu_dispatch.h"
 
 namespace copilot::sim {

@@ -8,7 +8,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "sim/simd8.h"
+#include "stack/core/simd8.h"
 #include "stack/core/cpu_dispatch.h"
 #include "stack/core/rng.h"
 #include "stack/core/yaml_params.h"
@@ -17,6 +17,7 @@ namespace copilot::sim {
 namespace {
 
 using namespace simd8;  // NOLINT: this file's per-pixel loops are written in its types
+using simd8::load;      // (copilot::sim::load, the parameter loader, would hide it)
 
 constexpr std::uint8_t kGlassCode = static_cast<std::uint8_t>(static_cast<int>(worlds::Material::kGlass) + 1);
 constexpr std::uint8_t kDarkCode = static_cast<std::uint8_t>(static_cast<int>(worlds::Material::kDark) + 1);

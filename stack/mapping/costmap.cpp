@@ -6,9 +6,41 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "stack/core/cpu_dispatch.h"
+#include "stack/core/simd8.h"
 #include "stack/core/yaml_params.h"
 
 namespace copilot {
+namespace {
+
+// The local planner's hot loop: the least distance-field value under the outline samples (qx, qy;
+// count a multiple of 8) placed in the grid by (x, y) -> (c x - s y + tx, s x + c y + ty), in cell
+// units; -1 where a sample falls off the grid. Eight samples at a time, the lookups per lane.
+COPILOT_AVX2_CLONE float outline_min_distance(const float* qx, const float* qy, std::size_t count, float c, float s, float tx,
+                                              float ty, int n, const float* distance, float none) {
+  using namespace simd8;
+  const auto nf = static_cast<float>(n);
+  VF best = VF{} + none;
+  VI off = VI{};
+  for (std::size_t i = 0; i < count; i += kLanes) {
+    const VF x = load<VF>(qx + i), y = load<VF>(qy + i);
+    const VF gx = c * x - s * y + tx, gy = s * x + c * y + ty;
+    const VI in = (gx >= 0.0f) & (gy >= 0.0f) & (gx < nf) & (gy < nf);  // false for NaN too
+    off |= ~in;
+    const VI cell = in ? to_int(gy) * n + to_int(gx) : VI{};
+    VF d;
+    for (int l = 0; l < kLanes; ++l) d[l] = distance[cell[l]];
+    best = vmin(best, d);
+  }
+  float m = none;
+  for (int l = 0; l < kLanes; ++l) {
+    if (off[l]) return -1.0f;
+    m = std::min(m, best[l]);
+  }
+  return m;
+}
+
+}  // namespace
 
 void load(ParamReader& r, CostmapParams& p) {
   r.field("size_m", p.size_m);
@@ -67,6 +99,12 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
     const Eigen::Vector2d a = v[i], b = v[(i + 1) % v.size()];
     const int k = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
     for (int j = 0; j < k; ++j) outline_.push_back(a + (b - a) * (static_cast<double>(j) / k));
+  }
+  // The same samples as floats for the eight-lane test, padded to a multiple of eight with copies of the first.
+  for (std::size_t i = 0; i < outline_.size() || outline_x_.size() % simd8::kLanes != 0; ++i) {
+    const Eigen::Vector2d& q = outline_[i < outline_.size() ? i : 0];
+    outline_x_.push_back(static_cast<float>(q.x()));
+    outline_y_.push_back(static_cast<float>(q.y()));
   }
 }
 
@@ -237,11 +275,15 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
 }
 
 void RollingCostmap::refresh() {
-  cv::Mat free_mask(n_, n_, CV_8U);
-  for (int iy = 0; iy < n_; ++iy) {
-    auto* row = free_mask.ptr<std::uint8_t>(iy);
-    for (int ix = 0; ix < n_; ++ix) row[ix] = cell_state(ix, iy) == CellState::kOccupied ? 0 : 255;
+  const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+  free_mask_.resize(cells);
+  for (std::size_t i = 0; i < cells; ++i) {
+    free_mask_[i] = seen_[i] && log_odds_[i] >= params_.occupied_log_odds ? 0 : 255;  // cell_state() != kOccupied
   }
+  // The field depends on the occupied cells alone: most scans of a still or slow scene change none.
+  if (free_mask_ == transformed_mask_) return;
+  transformed_mask_ = free_mask_;
+  const cv::Mat free_mask(n_, n_, CV_8U, free_mask_.data());
   cv::Mat dist;
   cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   const auto res = static_cast<float>(params_.resolution_m);
@@ -267,16 +309,13 @@ double RollingCostmap::cost_at(const Eigen::Vector2d& p) const {
 }
 
 double RollingCostmap::footprint_clearance_m(const Transform2<frame::Odom, frame::Vehicle>& pose) const {
-  // The hot loop of the local planner: one multiply-add per coordinate and a table read per sample.
   const double inv = 1.0 / params_.resolution_m;
   const double c = std::cos(pose.yaw_rad) * inv, s = std::sin(pose.yaw_rad) * inv;
   const double tx = (pose.translation_m.x() - origin_m_.x()) * inv, ty = (pose.translation_m.y() - origin_m_.y()) * inv;
-  float best = static_cast<float>(params_.size_m);
-  for (const auto& q : outline_) {
-    const double gx = c * q.x() - s * q.y() + tx, gy = s * q.x() + c * q.y() + ty;
-    if (!(gx >= 0.0 && gy >= 0.0 && gx < n_ && gy < n_)) return 0.0;  // off the grid: treat as touching
-    best = std::min(best, distance_m_[static_cast<std::size_t>(static_cast<int>(gy) * n_ + static_cast<int>(gx))]);
-  }
+  const float best = outline_min_distance(outline_x_.data(), outline_y_.data(), outline_x_.size(), static_cast<float>(c),
+                                          static_cast<float>(s), static_cast<float>(tx), static_cast<float>(ty), n_,
+                                          distance_m_.data(), static_cast<float>(params_.size_m));
+  if (best < 0.0f) return 0.0;  // off the grid: treat as touching
   return std::max(static_cast<double>(best) - 0.5 * params_.resolution_m, 0.0);
 }
 

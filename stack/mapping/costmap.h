@@ -128,7 +128,9 @@ class RollingCostmap {
   std::uint32_t scan_{0};
   std::vector<RayEnd> ends_;  // reused per scan
   std::vector<float> distance_m_;
+  std::vector<std::uint8_t> free_mask_, transformed_mask_;  // refresh(): its input now, and at the last distance transform
   std::vector<Eigen::Vector2d> outline_;
+  std::vector<float> outline_x_, outline_y_;  // outline_ as floats, padded to a multiple of 8 (footprint_clearance_m)
   std::vector<Eigen::Vector2d> under_;  // vehicle frame: points a cell or more inside the footprint, every half cell
 };
 

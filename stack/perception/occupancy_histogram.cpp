@@ -54,29 +54,30 @@ void load(ParamReader& r, HistogramParams& p) {
 void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double floor_z_F,
                          std::vector<ColumnBoundary>& out) {
   out.assign(static_cast<std::size_t>(d.width), ColumnBoundary{});
-  std::vector<float> column;
-  column.reserve(static_cast<std::size_t>(d.height));
+  const int W = d.width, H = d.height;
+  std::vector<float> column(static_cast<std::size_t>(H));
   const std::vector<float> rise = d.rise_per_row();  // a division per row, not per pixel
   const auto max_range = static_cast<float>(p.max_range_m);
   const auto band_lo = static_cast<float>(floor_z_F + p.floor_height_m), band_hi = static_cast<float>(floor_z_F + p.ceiling_height_m);
-  for (int u = 0; u < d.width; ++u) {
-    column.clear();
-    const float* x_col = d.x_m.data() + u;
-    for (int v = 0; v < d.height; ++v) {
-      const float x = x_col[static_cast<std::ptrdiff_t>(v) * d.width];
+  for (int u = 0; u < W; ++u) {
+    const float* __restrict x_col = d.x_m.data() + u;
+    float* __restrict const kept = column.data();
+    std::size_t n = 0;
+    for (int v = 0; v < H; ++v) {  // branch-free: every pixel is written, the in-band ones kept
+      const float x = x_col[static_cast<std::ptrdiff_t>(v) * W];
       const float z = rise[static_cast<std::size_t>(v)] * x;
-      if (x <= 0.0f || x > max_range || z < band_lo || z > band_hi) continue;
-      column.push_back(x);
+      kept[n] = x;
+      n += static_cast<std::size_t>((x > 0.0f) & (x <= max_range) & (z >= band_lo) & (z <= band_hi));
     }
-    if (column.empty()) continue;
+    if (n == 0) continue;
     // eq. (5): the median depth, the pixels near it, their accumulated height.
-    auto mid = column.begin() + static_cast<std::ptrdiff_t>(column.size() / 2);
-    std::nth_element(column.begin(), mid, column.end());
+    float* const mid = kept + n / 2;
+    std::nth_element(kept, mid, kept + n);
     const double median = *mid;
     const double tol = p.depth_tolerance_m + p.depth_tolerance_k * median;
     double height = 0.0;
-    for (const float x : column) {
-      if (std::abs(x - median) < tol) height += x / d.fy_px;  // one pixel's metric height at its depth
+    for (std::size_t k = 0; k < n; ++k) {
+      if (std::abs(kept[k] - median) < tol) height += kept[k] / d.fy_px;  // one pixel's metric height at its depth
     }
     // The floor-to-ceiling band I_D's rows cover at the median depth.
     const double top = std::min(p.ceiling_height_m, d.z_at(0, median) - floor_z_F);

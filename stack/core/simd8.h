@@ -1,9 +1,10 @@
 #pragma once
-// Eight lanes at a time in GCC's vector extensions, for the simulator's per-pixel loops (the
-// structured-light model): two SSE registers on baseline x86-64, one AVX2 register in a function
-// marked COPILOT_AVX2_CLONE (stack/core/cpu_dispatch.h), the CPU choosing at load time; NEON
-// registers on ARM. Comparisons give lane masks (-1 / 0) and `mask ? a : b` selects per lane, so
-// feature switches become selects, not branches. Table lookups are per lane (scalar loads).
+// Eight lanes at a time in GCC's vector extensions, for per-pixel and per-sample loops (the
+// structured-light model, the rasteriser's resolve, the costmap's footprint test): two SSE
+// registers on baseline x86-64, one AVX2 register in a function marked COPILOT_AVX2_CLONE
+// (stack/core/cpu_dispatch.h), the CPU choosing at load time; NEON registers on ARM. Comparisons
+// give lane masks (-1 / 0) and `mask ? a : b` selects per lane, so feature switches become
+// selects, not branches. Table lookups are per lane (scalar loads).
 //
 // The 32-byte vectors pass only between inlined functions of the including file, compiled for
 // the baseline and for AVX2 alike: no ABI is crossed, so GCC's ABI note is silenced for it.
@@ -12,7 +13,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace copilot::sim::simd8 {
+namespace copilot::simd8 {
 
 constexpr int kLanes = 8;
 using VF = float __attribute__((vector_size(32)));
@@ -38,4 +39,4 @@ template <class V, class T>
 [[gnu::always_inline]] inline VF to_float(VI v) { return __builtin_convertvector(v, VF); }
 [[gnu::always_inline]] inline VI to_int(VF v) { return __builtin_convertvector(v, VI); }  // truncates towards 0
 
-}  // namespace copilot::sim::simd8
+}  // namespace copilot::simd8
