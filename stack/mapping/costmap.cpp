@@ -274,14 +274,18 @@ void RollingCostmap::update(const ObstacleScan& scan, const Transform2<frame::Od
   refresh();
 }
 
-void RollingCostmap::refresh() {
+void RollingCostmap::refresh() { field_stale_ = true; }
+
+const float* RollingCostmap::field() const {
+  if (!field_stale_) return distance_m_.data();
+  field_stale_ = false;
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
   free_mask_.resize(cells);
   for (std::size_t i = 0; i < cells; ++i) {
     free_mask_[i] = seen_[i] && log_odds_[i] >= params_.occupied_log_odds ? 0 : 255;  // cell_state() != kOccupied
   }
   // The field depends on the occupied cells alone: most scans of a still or slow scene change none.
-  if (free_mask_ == transformed_mask_) return;
+  if (free_mask_ == transformed_mask_) return distance_m_.data();
   transformed_mask_ = free_mask_;
   const cv::Mat free_mask(n_, n_, CV_8U, free_mask_.data());
   cv::Mat dist;
@@ -294,12 +298,13 @@ void RollingCostmap::refresh() {
       distance_m_[static_cast<std::size_t>(index(ix, iy))] = any ? row[ix] * res : static_cast<float>(params_.size_m);
     }
   }
+  return distance_m_.data();
 }
 
 double RollingCostmap::distance_m(const Eigen::Vector2d& p) const {
   int ix = 0, iy = 0;
   if (!cell_of(p, ix, iy)) return 0.0;
-  return distance_m_[static_cast<std::size_t>(index(ix, iy))];
+  return field()[static_cast<std::size_t>(index(ix, iy))];
 }
 
 double RollingCostmap::cost_at(const Eigen::Vector2d& p) const {
@@ -314,7 +319,7 @@ double RollingCostmap::footprint_clearance_m(const Transform2<frame::Odom, frame
   const double tx = (pose.translation_m.x() - origin_m_.x()) * inv, ty = (pose.translation_m.y() - origin_m_.y()) * inv;
   const float best = outline_min_distance(outline_x_.data(), outline_y_.data(), outline_x_.size(), static_cast<float>(c),
                                           static_cast<float>(s), static_cast<float>(tx), static_cast<float>(ty), n_,
-                                          distance_m_.data(), static_cast<float>(params_.size_m));
+                                          field(), static_cast<float>(params_.size_m));
   if (best < 0.0f) return 0.0;  // off the grid: treat as touching
   return std::max(static_cast<double>(best) - 0.5 * params_.resolution_m, 0.0);
 }

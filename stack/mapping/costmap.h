@@ -73,7 +73,7 @@ class RollingCostmap {
   // that enter are unknown.
   void recenter(const Eigen::Vector2d& p_odom);
   // Marks and clears one scan taken at pose T_odom_vehicle (and, with
-  // clear_under_footprint, the cells under the chair there), then refreshes the
+  // clear_under_footprint, the cells under the chair there), then refresh()es the
   // distance field. Recenters first. Hits are marked before any ray clears, and a
   // ray never clears a cell another ray of the same scan ends in: a thin obstacle
   // seen at a grazing angle (a door leaf edge-on) is not wiped by the rays passing it.
@@ -81,7 +81,9 @@ class RollingCostmap {
   // Sets one cell directly (tests, synthetic maps); call refresh() afterwards.
   void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
   void clear();
-  void refresh();  // recomputes the distance field from the cell states
+  // The distance field follows the cell states: recomputed when next read (the planner reads
+  // it at 10 Hz, scans arrive at 30 Hz), and only if an occupied cell changed.
+  void refresh();
 
   CellState state_at(const Eigen::Vector2d& p_odom) const;
   // Distance from p to the nearest occupied cell's centre (size_m if none; 0 off the grid's edge).
@@ -127,8 +129,12 @@ class RollingCostmap {
   std::vector<std::uint8_t> hits_;        // scans that hit each cell since it was last free (saturating)
   std::uint32_t scan_{0};
   std::vector<RayEnd> ends_;  // reused per scan
-  std::vector<float> distance_m_;
-  std::vector<std::uint8_t> free_mask_, transformed_mask_;  // refresh(): its input now, and at the last distance transform
+  // The distance field, computed on demand (const readers): stale after refresh(); its input
+  // mask now, and at the last distance transform.
+  const float* field() const;
+  mutable bool field_stale_{true};
+  mutable std::vector<float> distance_m_;
+  mutable std::vector<std::uint8_t> free_mask_, transformed_mask_;
   std::vector<Eigen::Vector2d> outline_;
   std::vector<float> outline_x_, outline_y_;  // outline_ as floats, padded to a multiple of 8 (footprint_clearance_m)
   std::vector<Eigen::Vector2d> under_;  // vehicle frame: points a cell or more inside the footprint, every half cell
