@@ -47,6 +47,21 @@ void BM_CostmapUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_CostmapUpdate)->Unit(benchmark::kMillisecond);
 
+// The distance field on its own: the field is recomputed only when an occupied cell changed (a
+// repeated scan, as above, changes none after the first), so each iteration here flips one cell.
+void BM_CostmapDistanceField(benchmark::State& state) {
+  RollingCostmap map({}, chair().footprint);
+  map.update(doorway_scan(), Pose{});
+  bool occupied = false;
+  for (auto _ : state) {
+    occupied = !occupied;
+    map.set_occupied({-1.0, 1.0}, occupied);
+    map.refresh();
+    benchmark::DoNotOptimize(map.distance_m({1.0, 0.0}));
+  }
+}
+BENCHMARK(BM_CostmapDistanceField)->Unit(benchmark::kMillisecond);
+
 void BM_LocalPlan(benchmark::State& state) {
   RollingCostmap map({}, chair().footprint);
   const ObstacleScan scan = doorway_scan();
