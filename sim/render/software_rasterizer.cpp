@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "sim/render/render_backend.h"
-#include "stack/core/simd8.h"
 #include "stack/core/cpu_dispatch.h"
+#include "stack/core/simd8.h"
 
 namespace copilot::sim {
 namespace {

@@ -8,9 +8,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "stack/core/simd8.h"
 #include "stack/core/cpu_dispatch.h"
 #include "stack/core/rng.h"
+#include "stack/core/simd8.h"
 #include "stack/core/yaml_params.h"
 
 namespace copilot::sim {
@@ -618,11 +618,12 @@ void StructuredLightSensor::apply(const RenderedView& view, std::uint64_t frame_
       const float* down = v + 1 < h ? z + w : z;
       flag_edges(up, z, down, w, thr_m, thr_k, edge);
       for (int u = 0; u < w; ++u) {
-        if (u + 8 <= w) {  // most of a row is no edge: skip eight unflagged pixels at a time
-          std::uint64_t word;
+        std::uint64_t word;  // most of a row is no edge: skip a word of unflagged pixels at a time
+        constexpr int kWord = sizeof word;
+        if (u + kWord <= w) {
           std::memcpy(&word, edge + u, sizeof word);
           if (word == 0) {
-            u += 7;
+            u += kWord - 1;
             continue;
           }
         }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -118,9 +119,9 @@ bool RollingCostmap::cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const {
 
 CellState RollingCostmap::cell_state(int ix, int iy) const {
   if (ix < 0 || iy < 0 || ix >= n_ || iy >= n_) return CellState::kUnknown;
-  const int i = index(ix, iy);
-  if (!seen_[static_cast<std::size_t>(i)]) return CellState::kUnknown;
-  return log_odds_[static_cast<std::size_t>(i)] >= params_.occupied_log_odds ? CellState::kOccupied : CellState::kFree;
+  const auto i = static_cast<std::size_t>(index(ix, iy));
+  if (!seen_[i]) return CellState::kUnknown;
+  return occupied(i) ? CellState::kOccupied : CellState::kFree;
 }
 
 CellState RollingCostmap::state_at(const Eigen::Vector2d& p) const {
@@ -281,23 +282,23 @@ const float* RollingCostmap::field() const {
   field_stale_ = false;
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
   free_mask_.resize(cells);
-  for (std::size_t i = 0; i < cells; ++i) {
-    free_mask_[i] = seen_[i] && log_odds_[i] >= params_.occupied_log_odds ? 0 : 255;  // cell_state() != kOccupied
-  }
+  for (std::size_t i = 0; i < cells; ++i) free_mask_[i] = occupied(i) ? 0 : 255;
   // The field depends on the occupied cells alone: most scans of a still or slow scene change none.
   if (free_mask_ == transformed_mask_) return distance_m_.data();
-  transformed_mask_ = free_mask_;
-  const cv::Mat free_mask(n_, n_, CV_8U, free_mask_.data());
-  cv::Mat dist;
-  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  const auto res = static_cast<float>(params_.resolution_m);
-  const bool any = cv::countNonZero(free_mask) < n_ * n_;
-  for (int iy = 0; iy < n_; ++iy) {
-    const float* row = dist.ptr<float>(iy);
-    for (int ix = 0; ix < n_; ++ix) {
-      distance_m_[static_cast<std::size_t>(index(ix, iy))] = any ? row[ix] * res : static_cast<float>(params_.size_m);
-    }
+  transformed_mask_.swap(free_mask_);  // free_mask_ is rewritten whole at the next transform
+  const cv::Mat free_mask(n_, n_, CV_8U, transformed_mask_.data());
+  if (cv::countNonZero(free_mask) == n_ * n_) {  // nothing occupied
+    std::fill(distance_m_.begin(), distance_m_.end(), static_cast<float>(params_.size_m));
+    return distance_m_.data();
   }
+  // Straight into distance_m_ (row-major like the grid: index(ix, iy) = iy n + ix): OpenCV keeps
+  // an output of the right size and type, so there is no allocation and no copy.
+  cv::Mat dist(n_, n_, CV_32F, distance_m_.data());
+  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  if (dist.data != reinterpret_cast<const std::uint8_t*>(distance_m_.data())) {
+    throw std::logic_error("RollingCostmap: OpenCV reallocated the distance field's buffer");
+  }
+  dist *= static_cast<double>(static_cast<float>(params_.resolution_m));  // cells to metres (the float product)
   return distance_m_.data();
 }
 

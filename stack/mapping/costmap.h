@@ -115,6 +115,7 @@ class RollingCostmap {
     Eigen::Vector2f from, to;  // the ray in continuous cell coordinates
   };
   int index(int ix, int iy) const { return iy * n_ + ix; }
+  bool occupied(std::size_t i) const { return seen_[i] && log_odds_[i] >= params_.occupied_log_odds; }
   bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
   void trace(const RayEnd& ray);
   void mark(int x, int y);
