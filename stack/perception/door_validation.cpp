@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <tuple>
 
 #include "stack/core/yaml_params.h"
 
@@ -34,6 +33,11 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("low_jamb_behind_m", p.low_jamb_behind_m);
   r.field("low_jamb_rows", p.low_jamb_rows);
   r.field("low_jamb_max_height_m", p.low_jamb_max_height_m);
+  r.field("wall_end_columns", p.wall_end_columns);
+  r.field("wall_end_rows", p.wall_end_rows);
+  r.field("wall_end_past_m", p.wall_end_past_m);
+  r.ensure(p.wall_end_columns >= 0, "wall_end_columns", "must be >= 0 (0: no wall-end test)");
+  r.ensure(p.wall_end_rows >= 1, "wall_end_rows", "must be >= 1");
   r.ensure(p.low_jamb_columns >= 0, "low_jamb_columns", "must be >= 0 (0: no low-jamb test)");
   r.ensure(p.low_jamb_skip_columns >= 0, "low_jamb_skip_columns", "must be >= 0");
   r.ensure(p.low_jamb_rows >= 1, "low_jamb_rows", "must be >= 1");
@@ -46,21 +50,67 @@ void load(ParamReader& r, DoorValidationParams& p) {
 
 namespace {
 
+// A door wall runs on past the wall run beside its jamb; a corridor's side wall, seen from in
+// front of its mouth, ends there: its end face runs along a slanted "door line" for the wall's
+// thickness, and past it the columns look beyond that line (at the floor and whatever stands
+// behind). True where most of the wall_end_columns past `end` (by `step`) that show anything show
+// wall_end_rows pixels wall_end_past_m or more beyond where their ray crosses the door line,
+// extended from `jamb` along `outward`. Columns out of every sensor's view, or on a wall that
+// returns nothing, show nothing beyond and are no evidence.
+bool wall_ends(const FusedDepth& d, int end, int step, const Eigen::Vector2d& jamb, const Eigen::Vector2d& outward,
+               const DoorValidationParams& p) {
+  if (end < 0) return false;
+  int judged = 0, past = 0;
+  for (int k = 1; k <= p.wall_end_columns; ++k) {
+    const int u = end + step * k;
+    if (u < 0 || u >= d.width) break;
+    // The ray x (1, s) meets jamb + t outward at t = (s jamb.x - jamb.y) / (outward.y - s outward.x).
+    const double s = d.y_at(u, 1.0);
+    const double den = outward.y() - s * outward.x();
+    if (std::abs(den) < 1e-6) continue;
+    const double t = (s * jamb.x() - jamb.y()) / den;
+    const double x_line = jamb.x() + t * outward.x();
+    if (t < 0.0 || x_line <= 0.0) continue;
+    int seen = 0, beyond = 0;
+    for (int v = 0; v < d.height; ++v) {
+      const float x = d.at(u, v);
+      if (x <= 0.0f) continue;
+      ++seen;
+      beyond += x > x_line + p.wall_end_past_m ? 1 : 0;
+    }
+    if (seen < p.wall_end_rows) continue;
+    ++judged;
+    past += beyond >= p.wall_end_rows ? 1 : 0;
+  }
+  return judged > 0 && 2 * past > judged;
+}
+
 // A doorway is an opening in a wall: beside at least one jamb the boundaries
-// run along the door line; a corridor's side walls do not, and free-standing
-// posts (table legs) have no wall at all. Where one jamb lies at the image edge
-// (nothing seen beside it), a door leaf swung towards the chair from the other
-// jamb (against the door normal) shows the door instead.
-bool walls_beside(const DoorwayGap& g, const Eigen::Vector2d& normal, int width_px, const DoorValidationParams& p) {
+// run along the door line, and the wall does not end there; a corridor's side
+// walls do not, and free-standing posts (table legs) have no wall at all. Where
+// one jamb lies at the image edge (nothing seen beside it), a door leaf swung
+// towards the chair from the other jamb (against the door normal) shows the
+// door instead.
+bool walls_beside(const DoorwayGap& g, const Eigen::Vector2d& normal, const FusedDepth& d, const DoorValidationParams& p) {
   const Eigen::Vector2d line = (g.left_m - g.right_m).normalized();  // right jamb to left jamb
   const double min_cos = std::cos(p.max_wall_angle_rad);
   const bool left_at_edge = g.left_wall_dir.isZero() && g.left_column < p.edge_columns;
-  const bool right_at_edge = g.right_wall_dir.isZero() && g.right_column >= width_px - p.edge_columns;
+  const bool right_at_edge = g.right_wall_dir.isZero() && g.right_column >= d.width - p.edge_columns;
+  struct Side {
+    Eigen::Vector2d dir, along;  // the wall's run, and the line pointing away from the opening
+    bool other_at_edge;
+    int end, step;
+    Eigen::Vector2d jamb;
+  };
   int aligned = 0;
-  for (const auto& [dir, along, other_at_edge] : {std::tuple{g.left_wall_dir, line, right_at_edge},
-                                                  std::tuple{g.right_wall_dir, Eigen::Vector2d(-line), left_at_edge}}) {
-    if (dir.isZero()) continue;
-    aligned += (dir.dot(along) > min_cos || (other_at_edge && -dir.dot(normal) > min_cos)) ? 1 : 0;
+  for (const Side& s : {Side{g.left_wall_dir, line, right_at_edge, g.left_wall_end, -1, g.left_m},
+                        Side{g.right_wall_dir, -line, left_at_edge, g.right_wall_end, +1, g.right_m}}) {
+    if (s.dir.isZero()) continue;
+    if (s.dir.dot(s.along) > min_cos) {
+      aligned += wall_ends(d, s.end, s.step, s.jamb, s.along, p) ? 0 : 1;
+    } else if (s.other_at_edge && -s.dir.dot(normal) > min_cos) {
+      ++aligned;
+    }
   }
   return aligned > 0;
 }
@@ -167,7 +217,7 @@ DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorV
     c.rejection = DoorRejection::kTooWide;
   } else if (std::abs(door.yaw_rad) > p.max_yaw_rad) {
     c.rejection = DoorRejection::kYaw;
-  } else if (!walls_beside(g, door.normal, d.width, p)) {
+  } else if (!walls_beside(g, door.normal, d, p)) {
     c.rejection = DoorRejection::kNoWall;
   } else if (unseen_edge(g, d, p)) {
     c.rejection = DoorRejection::kUnseenEdge;

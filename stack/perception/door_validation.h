@@ -52,6 +52,13 @@ struct DoorValidationParams {
   double low_jamb_behind_m{0.30};
   int low_jamb_rows{4};
   double low_jamb_max_height_m{1.6};
+  // A wall beside a jamb that ends within the wall run, with what lies past the door line seen
+  // through the wall_end_columns just past its end (wall_end_rows pixels at least
+  // wall_end_past_m beyond where each column's ray crosses the line, in most of the columns that
+  // show anything), is the near end of a corridor's side wall, not a door wall.
+  int wall_end_columns{6};
+  int wall_end_rows{4};
+  double wall_end_past_m{0.30};
   int edge_columns{24};                // a jamb this close to I_D's edge with no wall seen beside it is cut off by
                                        // the view: then a leaf swung out (towards the chair) at the other jamb shows a door
 };

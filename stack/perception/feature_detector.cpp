@@ -311,8 +311,8 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       g.left_m = l.xy;
       g.right_m = r.xy;
       refine_to_door_line(g, cols, p.door_line);
-      g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m);
-      g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m);
+      g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m, &g.left_wall_end);
+      g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m, &g.right_wall_end);
       narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, p.front_from_m);
       out_.gaps.push_back(g);
       out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));

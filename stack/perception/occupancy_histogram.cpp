@@ -306,16 +306,26 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
 }
 
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, int step, const Eigen::Vector2d& from,
-                               double run_m) {
-  Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+                               double run_m, int* end_column) {
+  // A wall beside the jamb covers many columns within the run; a few scattered boundaries are a
+  // surface seen nearly edge-on (a corridor's side wall past a jamb placed off it, at a grazing
+  // angle), whose chord from the jamb can point anywhere.
+  constexpr int kMinBoundaries = 5;
+  if (end_column) *end_column = -1;
+  Eigen::Vector2d farthest = from;
+  int n = 0;
   for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(c.size()); k += step) {
     const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
     if (!b.valid) continue;
-    const Eigen::Vector2d d = Eigen::Vector2d(b.x_m, b.y_m) - from;
-    if (d.norm() > run_m) break;
-    if (d.norm() > 0.5 * run_m) dir = d.normalized();
+    const Eigen::Vector2d xy(b.x_m, b.y_m);
+    const double r = (xy - from).norm();
+    if (r > run_m) break;
+    ++n;
+    if (r > 0.5 * run_m) farthest = xy;
+    if (end_column) *end_column = static_cast<int>(k);
   }
-  return dir;
+  if (n < kMinBoundaries || farthest == from) return Eigen::Vector2d::Zero();
+  return (farthest - from).normalized();
 }
 
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const HistogramParams& p) {
@@ -341,8 +351,8 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
   const auto add = [&](std::size_t left, std::size_t right, bool need_wall_line) {
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
     if (!refine_to_door_line(gap, c, p.door_line) && need_wall_line) return;
-    gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m);
-    gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m);
+    gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m, &gap.left_wall_end);
+    gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m, &gap.right_wall_end);
     narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
     // Gaps beside one door (holes in a leaf's sparse returns) can settle on the same jambs.
     const bool repeated = std::any_of(gaps.begin(), gaps.end(), [&](const DoorwayGap& o) {

@@ -77,6 +77,10 @@ struct DoorwayGap {
   // opening; zero if too little was seen): along the wall for a doorway.
   Eigen::Vector2d left_wall_dir{Eigen::Vector2d::Zero()};
   Eigen::Vector2d right_wall_dir{Eigen::Vector2d::Zero()};
+  // The column of the last boundary of that run (within wall_run_m of the jamb), or -1: past it,
+  // validation asks whether the wall ends there (the near end of a corridor's side wall).
+  int left_wall_end{-1};
+  int right_wall_end{-1};
 };
 
 // The openings in a row of column boundaries: runs of columns without a
@@ -112,8 +116,11 @@ bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& col
 
 // The direction the boundaries run beside a jamb: from `from` to the farthest
 // valid boundary within run_m of it, walking from column `edge` by `step` (+-1);
-// zero if none lies farther than half of run_m. Shared by both detectors.
+// zero if none lies farther than half of run_m, or fewer than five lie within
+// it. `end_column` (optional): the column of the last valid boundary within
+// run_m on that walk, -1 if none.
+// Shared by both detectors.
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& columns, int edge, int step,
-                               const Eigen::Vector2d& from, double run_m);
+                               const Eigen::Vector2d& from, double run_m, int* end_column = nullptr);
 
 }  // namespace copilot

@@ -218,6 +218,25 @@ TEST(DoorDetection, WithoutTheWallBesideOneJambTheDoorLineRunsThroughItsHinge) {
   expect_clear_opening(waiting_at(900, -1.51944, -0.77887, 29.77), "paper_00900");
 }
 
+TEST(DoorDetection, ACorridorMouthSeenAtAnAngleIsNoDoor) {
+  // Two corridors offered as doors in eval-detection (the negatives of seeds 13 and 11, at the
+  // 0.45 and 0.7 approach poses), 1.2-1.3 m out. In the first, one "jamb" is the near end of the
+  // right side wall, and the end face, seen from in front, runs along the slanted line to a point
+  // on the left wall: past it the columns look far beyond the line. In the second, the left "jamb"
+  // sits 0.28 m off the left wall, which is seen edge-on: three scattered boundaries within the
+  // wall run, whose chord from the jamb happened to point along the line.
+  worlds::Scenario mouth = worlds::generate_scenario(worlds::Profile::kNegatives, 13, 29);
+  ASSERT_EQ(mouth.layout, worlds::Layout::kCorridor);
+  mouth.chair = {0.45 * -2.646, 0.45 * -0.063, 0.45 * -11.3};
+  const Seen end_face = look(mouth, "carmine-1.09", 2);
+  EXPECT_FALSE(end_face.door.has_value()) << why(end_face);
+  worlds::Scenario edge_on = worlds::generate_scenario(worlds::Profile::kNegatives, 11, 34);
+  ASSERT_EQ(edge_on.layout, worlds::Layout::kCorridor);
+  edge_on.chair = {0.7 * -1.77, 0.7 * 0.468, 0.7 * 18.3};
+  const Seen grazing = look(edge_on, "carmine-1.09", 1);
+  EXPECT_FALSE(grazing.door.has_value()) << why(grazing);
+}
+
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   // Never offered either: a 1.54 m door whose leaf, swung into the room at 104 deg, is seen from
   // 1.5 m out and 20 deg off; the wall beside it is out of view. The jamb was the leaf's end moved
@@ -389,6 +408,29 @@ TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
   EXPECT_NEAR(g.right_m.y(), -0.40, 1e-9);
   EXPECT_NEAR(g.right_m.x(), 2.0, 1e-9);
   EXPECT_EQ(g.right_column, 6);
+}
+
+TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
+  // Left of a jamb at (2, 0.5) in column 20: a wall along y, one boundary per 2 cm, then a jump.
+  std::vector<ColumnBoundary> c(21);
+  const auto at = [&](int u, double x, double y) { c[static_cast<std::size_t>(u)] = {true, x, y, 1.0, y / x}; };
+  for (int k = 1; k <= 14; ++k) at(20 - k, 2.0, 0.5 + 0.02 * k);  // to 0.78 m: the last within 0.25 m is column 8
+  at(5, 3.5, 1.0);                                                  // the room past the wall's end
+  int end = -2;
+  const Eigen::Vector2d dir = wall_direction(c, 20, -1, {2.0, 0.5}, 0.25, &end);
+  EXPECT_NEAR(dir.y(), 1.0, 1e-9);
+  EXPECT_EQ(end, 8);
+  // Four boundaries scattered over the run (a wall seen edge-on): no direction.
+  std::vector<ColumnBoundary> few(21);
+  c.swap(few);
+  at(19, 1.95, 0.53);
+  at(17, 1.9, 0.56);
+  at(14, 1.85, 0.6);
+  at(11, 1.82, 0.64);
+  EXPECT_TRUE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25, &end).isZero());
+  EXPECT_EQ(end, 11);
+  at(9, 1.81, 0.65);  // a fifth
+  EXPECT_FALSE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25).isZero());
 }
 
 }  // namespace

@@ -63,6 +63,31 @@ void stand(FusedDepth& f, int u, float x, std::uint8_t k = 0) {
   }
 }
 
+TEST(DoorValidation, AWallThatEndsBesideTheJambIsNoDoorWall) {
+  // The wall beside the left jamb runs along the door line, its run ending at column 95. Past its
+  // end the columns show what lies at `x`: the wall running on (2 m, on the line), nothing (out of
+  // view, or a wall that returns nothing), or the floor and a room 1.5 m beyond the line, as past
+  // a corridor side wall's near end.
+  const auto past_the_end = [](float x) {
+    Scene s;
+    s.gap.left_wall_dir = {0.0, 1.0};
+    s.gap.left_wall_end = 95;
+    if (x > 0.0f)
+      for (int u = 89; u <= 94; ++u) stand(s.fused, u, x);
+    return s.validate();
+  };
+  EXPECT_EQ(past_the_end(2.0f), DoorRejection::kNone);
+  EXPECT_EQ(past_the_end(0.0f), DoorRejection::kNone);
+  EXPECT_EQ(past_the_end(3.5f), DoorRejection::kNoWall);
+  // The other jamb's wall, running on, still shows the door.
+  Scene s;
+  s.gap.left_wall_dir = {0.0, 1.0};
+  s.gap.left_wall_end = 95;
+  for (int u = 89; u <= 94; ++u) stand(s.fused, u, 3.5f);
+  s.gap.right_wall_dir = {0.0, -1.0};
+  EXPECT_EQ(s.validate(), DoorRejection::kNone);
+}
+
 TEST(DoorValidation, WhatStandsInThePassagePastTheSillNarrowsTheOpening) {
   // A leaf hinged at the left jamb, open short of square: past the sill it leans over the
   // opening, its end 0.5 m in. Ray-traced columns that end on it narrow the opening from the left.
