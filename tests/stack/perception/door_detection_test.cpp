@@ -237,6 +237,18 @@ TEST(DoorDetection, ACorridorMouthSeenAtAnAngleIsNoDoor) {
   EXPECT_FALSE(grazing.door.has_value()) << why(grazing);
 }
 
+TEST(DoorDetection, ACabinetGapWhoseFaceEndsBesideAJambIsNoDoor) {
+  // A 0.77 m gap between two file cabinets (seed 13's negatives_00058 at its 0.45 pose, 1 m out),
+  // one jamb placed 12 cm out on a cabinet's face: measured 0.89 m and offered before. Beside
+  // that jamb the boundaries end within the wall run, and the columns past them see beyond the
+  // door line: the wall-end rule refuses it (it is offered with that rule off).
+  worlds::Scenario cabinets = worlds::generate_scenario(worlds::Profile::kNegatives, 13, 58);
+  ASSERT_EQ(cabinets.layout, worlds::Layout::kCabinetGap);
+  cabinets.chair = {0.45 * -2.048, 0.45 * 0.997, 0.45 * -12.1};
+  const Seen gap = look(cabinets, "carmine-1.09", 2);
+  EXPECT_FALSE(gap.door.has_value()) << why(gap);
+}
+
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   // Never offered either: a 1.54 m door whose leaf, swung into the room at 104 deg, is seen from
   // 1.5 m out and 20 deg off; the wall beside it is out of view. The jamb was the leaf's end moved
