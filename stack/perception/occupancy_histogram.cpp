@@ -313,6 +313,7 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
   constexpr int kMinBoundaries = 5;
   if (end_column) *end_column = -1;
   Eigen::Vector2d farthest = from;
+  bool reached = false;  // a boundary past half the run
   int n = 0;
   for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(c.size()); k += step) {
     const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
@@ -321,10 +322,13 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
     const double r = (xy - from).norm();
     if (r > run_m) break;
     ++n;
-    if (r > 0.5 * run_m) farthest = xy;
+    if (r > 0.5 * run_m) {
+      farthest = xy;
+      reached = true;
+    }
     if (end_column) *end_column = static_cast<int>(k);
   }
-  if (n < kMinBoundaries || farthest == from) return Eigen::Vector2d::Zero();
+  if (n < kMinBoundaries || !reached) return Eigen::Vector2d::Zero();
   return (farthest - from).normalized();
 }
 

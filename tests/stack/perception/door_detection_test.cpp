@@ -223,7 +223,7 @@ TEST(DoorDetection, ACorridorMouthSeenAtAnAngleIsNoDoor) {
   // 0.45 and 0.7 approach poses), 1.2-1.3 m out. In the first, one "jamb" is the near end of the
   // right side wall, and the end face, seen from in front, runs along the slanted line to a point
   // on the left wall: past it the columns look far beyond the line. In the second, the left "jamb"
-  // sits 0.28 m off the left wall, which is seen edge-on: three scattered boundaries within the
+  // sits about 0.28 m off the left wall, which is seen edge-on: three scattered boundaries within the
   // wall run, whose chord from the jamb happened to point along the line.
   worlds::Scenario mouth = worlds::generate_scenario(worlds::Profile::kNegatives, 13, 29);
   ASSERT_EQ(mouth.layout, worlds::Layout::kCorridor);
@@ -433,8 +433,7 @@ TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
   EXPECT_NEAR(dir.y(), 1.0, 1e-9);
   EXPECT_EQ(end, 8);
   // Four boundaries scattered over the run (a wall seen edge-on): no direction.
-  std::vector<ColumnBoundary> few(21);
-  c.swap(few);
+  c.assign(c.size(), ColumnBoundary{});
   at(19, 1.95, 0.53);
   at(17, 1.9, 0.56);
   at(14, 1.85, 0.6);
