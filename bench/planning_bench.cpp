@@ -8,6 +8,7 @@
 #include "stack/mapping/costmap.h"
 #include "stack/planning/door_path.h"
 #include "stack/planning/local_planner.h"
+#include "stack/planning/route_guide.h"
 
 namespace {
 
@@ -93,6 +94,26 @@ void BM_CostmapUpdatePlusPlan(benchmark::State& state) {
   state.counters["trajectories"] = trajectories;
 }
 BENCHMARK(BM_CostmapUpdatePlusPlan)->Unit(benchmark::kMillisecond);
+
+// A detour cycle: the route guide's navigation function over the whole 8 m grid (25,600 cells),
+// its carrot, and the planning cycle steered by it. Compare with BM_LocalPlan.
+void BM_RouteGuidePlusPlan(benchmark::State& state) {
+  RollingCostmap map({}, chair().footprint);
+  const ObstacleScan scan = doorway_scan();
+  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  const LocalPlanner planner;
+  const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
+  RouteGuide guide;
+  int trajectories = 0;
+  for (auto _ : state) {
+    guide.build(map, path.goal_m, {0.0, 0.2}, {});
+    const PlanResult r = planner.plan(map, path, Pose(0.0, 0.2, 0.1), {0.3, 0.0}, &guide);
+    trajectories = r.evaluated;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["trajectories"] = trajectories;
+}
+BENCHMARK(BM_RouteGuidePlusPlan)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

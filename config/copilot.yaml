@@ -26,6 +26,9 @@ planner:
   horizon_s: 2.0
   spot_turn_gain_rad: 0.05    # from standstill, turns on the spot that face the way on by this much more (0: forward arcs only)
 
+route:                        # detours round what stands on the way to the centreline (stack/planning/route_guide.h)
+  enabled: true               # false: only the centreline terms steer (the chair stops where they leave it no trajectory)
+
 velocity:
   acc_mps2: 0.6               # comfort limits on the body velocity
   acc_rps2: 1.2

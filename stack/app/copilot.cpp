@@ -20,6 +20,7 @@ void load(ParamReader& r, CopilotConfig& c) {
   r.section("costmap", c.costmap);
   r.section("path", c.path);
   r.section("planner", c.planner);
+  r.section("route", c.route);
   r.section("velocity", c.velocity);
   r.section("shared_control", c.shared);
   r.field("control_period_s", c.control_period_s);
@@ -205,7 +206,28 @@ void Copilot::plan(double t_s) {
   }
   status_.path = make_door_path(committed_->centre_odom_m, committed_->yaw_odom_rad, committed_->width_m,
                                 T.translation_m, path_params);
-  status_.plan = planner_.plan(costmap_, *status_.path, T, {odometry_.speed_mps(), odometry_.yaw_rate_rps()});
+  // Where something stands on the straight way from the chair to the centreline's carrot, before
+  // the door (the end of a leaf swung towards the chair, hinged on its side), the planner steers
+  // by the route guide round it: the arcs towards the carrot would run the chair's nose to the
+  // leaf's end, where it stops for good. Where no guided trajectory is admissible, the
+  // centreline terms steer, as without a guide.
+  const VelocityCommand now{odometry_.speed_mps(), odometry_.yaw_rate_rps()};
+  const auto in_the_way = [&] {
+    const Eigen::Vector2d from = T.translation_m, to = planner_.carrot(*status_.path, from);
+    const double len = (to - from).norm(), step = 0.5 * costmap_.params().resolution_m;
+    for (double s = step; s < len; s += step) {
+      const Eigen::Vector2d q = from + (s / len) * (to - from);
+      if (status_.path->past_sill_m(q) > -config_.route.before_sill_m) break;
+      if (costmap_.distance_m(q) - step < config_.route.clearance_m) return true;
+    }
+    return false;
+  };
+  status_.detour = config_.route.enabled && in_the_way() && guide_.build(costmap_, status_.path->goal_m, T.translation_m, config_.route);
+  status_.plan = planner_.plan(costmap_, *status_.path, T, now, status_.detour ? &guide_ : nullptr);
+  if (status_.detour && !status_.plan.valid) {
+    status_.detour = false;  // no way round from here: the centreline terms, as without a guide
+    status_.plan = planner_.plan(costmap_, *status_.path, T, now);
+  }
   ++status_.plans;
   blocked_ = status_.plan.valid ? 0 : blocked_ + 1;
 }

@@ -43,6 +43,7 @@ struct CopilotConfig {
   CostmapParams costmap;
   DoorPathParams path;
   LocalPlannerParams planner;
+  RouteGuideParams route;
   VelocityControlParams velocity;
   SharedControlParams shared;
   double control_period_s{0.01};    // MOTOR_DEMAND rate (100 Hz)
@@ -72,6 +73,7 @@ struct CopilotStatus {
   std::uint64_t frames_rejected{0};          // wrong size or LUT mismatch
   std::uint64_t bus_errors{0};               // CAN frames dropped by the receiver
   std::uint64_t plans{0};
+  bool detour{false};                        // the planner steers by the route guide this cycle
 };
 
 class Copilot {
@@ -109,6 +111,7 @@ class Copilot {
   RollingCostmap costmap_;
   DiffDriveOdometry odometry_;
   LocalPlanner planner_;
+  RouteGuide guide_;
   VelocityController velocity_;
   SharedControl shared_;
   bus::FrameReceiver receiver_;

@@ -31,6 +31,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.field("c_max", p.c_max);
   r.field("escape_gain_m", p.escape_gain_m);
   r.field("spot_turn_gain_rad", p.spot_turn_gain_rad);
+  r.field("w_route", p.w_route);
   r.ensure(p.v_min_mps >= 0.0 && p.v_max_mps >= p.v_min_mps, "v_max_mps", "need 0 <= v_min_mps <= v_max_mps");
   r.ensure(p.w_max_rps >= 0.0, "w_max_rps", "must not be negative");
   r.ensure(p.acc_mps2 > 0.0 && p.acc_rps2 > 0.0 && p.period_s > 0.0, "acc_mps2", "acc_mps2, acc_rps2 and period_s must be positive");
@@ -41,6 +42,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.ensure(p.goal_margin_m >= 0.0, "goal_margin_m", "must not be negative");
   r.ensure(p.escape_gain_m >= 0.0, "escape_gain_m", "must not be negative");
   r.ensure(p.spot_turn_gain_rad >= 0.0, "spot_turn_gain_rad", "must not be negative");
+  r.ensure(p.w_route >= 0.0, "w_route", "must not be negative");
   r.ensure(p.check_spacing_m > 0.0 && p.check_angle_rad > 0.0, "check_spacing_m", "check_spacing_m and check_angle_rad must be positive");
 }
 
@@ -58,11 +60,20 @@ void advance(Transform2<frame::Odom, frame::Vehicle>& q, double v, double w, dou
 
 }  // namespace
 
+Eigen::Vector2d LocalPlanner::carrot(const DoorPath& path, const Eigen::Vector2d& e) const {
+  // The carrot runs ahead on the centreline, farther when the chair is far off it, so that it
+  // joins the centreline at a shallow angle well before the door.
+  const double ahead = std::max(params_.lookahead_m, params_.lookahead_per_offset * std::abs(path.lateral_m(e)));
+  return path.centre_m + (path.past_sill_m(e) + ahead) * path.normal;
+}
+
 PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& path,
-                              const Transform2<frame::Odom, frame::Vehicle>& pose, const VelocityCommand& current) const {
+                              const Transform2<frame::Odom, frame::Vehicle>& pose, const VelocityCommand& current,
+                              const RouteGuide* guide) const {
   const LocalPlannerParams& p = params_;
   // The dynamic window: what one period's acceleration reaches, inside the sample limits.
   const double v_lo = std::clamp(current.v_mps - p.acc_mps2 * p.period_s, p.v_min_mps, p.v_max_mps);
+  const bool detour = guide != nullptr && guide->valid();
   const double v_hi = std::clamp(current.v_mps + p.acc_mps2 * p.period_s, p.v_min_mps, p.v_max_mps);
   const double w_lo = std::clamp(current.w_rps - p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
   const double w_hi = std::clamp(current.w_rps + p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
@@ -87,10 +98,11 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   VelocityCommand best_cmd;
   // The heading error to the carrot at the end of a trajectory ending at e with heading yaw.
   const auto heading_error = [&](const Eigen::Vector2d& e, double yaw) {
-    // The carrot runs ahead on the centreline, farther when the chair is far off it, so
-    // that it joins the centreline at a shallow angle well before the door.
-    const double ahead = std::max(p.lookahead_m, p.lookahead_per_offset * std::abs(path.lateral_m(e)));
-    const Eigen::Vector2d to_carrot = path.centre_m + (path.past_sill_m(e) + ahead) * path.normal - e;
+    if (detour) {
+      const Eigen::Vector2d to_carrot = guide->carrot() - e;
+      return std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - yaw));
+    }
+    const Eigen::Vector2d to_carrot = carrot(path, e) - e;
     return std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - yaw));
   };
   // A spot turn must end at least spot_turn_gain_rad nearer the carrot's bearing than this.
@@ -116,9 +128,9 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       ++best.discarded;  // no progress: not a move at all
       return;
     }
-    const auto total = [&](double c_obst) {
-      return p.w_obst * c_obst + p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral) + p.w_heading * heading_err;
-    };
+    const double progress = detour ? p.w_route * guide->cost_to_go(e)
+                                   : p.w_goal * std::max(remaining, 0.0) + p.w_path * std::abs(lateral);
+    const auto total = [&](double c_obst) { return p.w_obst * c_obst + progress + p.w_heading * heading_err; };
     if (total(0.0) >= best.cost) {
       ++best.pruned;
       return;

@@ -12,6 +12,7 @@
 #include "stack/core/pose.h"
 #include "stack/mapping/costmap.h"
 #include "stack/planning/door_path.h"
+#include "stack/planning/route_guide.h"
 
 namespace copilot {
 
@@ -51,6 +52,9 @@ struct LocalPlannerParams {
   // v_min_mps swings the nose into it, the chair turns towards the centreline first. 0: no
   // turns on the spot (the paper's forward-only samples).
   double spot_turn_gain_rad{0.05};
+  // With a route guide (a detour): C_goal + C_path become w_route x the navigation function at the
+  // end point, and the heading term points at the route's carrot instead of the centreline's.
+  double w_route{1.0};
 };
 void load(ParamReader& r, LocalPlannerParams& p);
 
@@ -73,9 +77,14 @@ struct PlanResult {
 class LocalPlanner {
  public:
   explicit LocalPlanner(const LocalPlannerParams& params = {}) : params_(params) {}
-  // One planning cycle from pose at the current velocity.
+  // One planning cycle from pose at the current velocity; with a valid guide, steered by its
+  // route instead of the centreline (a detour).
   PlanResult plan(const RollingCostmap& costmap, const DoorPath& path,
-                  const Transform2<frame::Odom, frame::Vehicle>& pose, const VelocityCommand& current) const;
+                  const Transform2<frame::Odom, frame::Vehicle>& pose, const VelocityCommand& current,
+                  const RouteGuide* guide = nullptr) const;
+  // The centreline's carrot for a chair at e: lookahead_m (or lookahead_per_offset times e's
+  // distance off the centreline) down the centreline past e's projection on it.
+  Eigen::Vector2d carrot(const DoorPath& path, const Eigen::Vector2d& e) const;
   const LocalPlannerParams& params() const { return params_; }
 
  private:

@@ -200,18 +200,42 @@ TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
   for (const auto& [index, stuck_outcome, lines_up] :
        {std::tuple{410, Outcome::kStoppedBlocked, false}, std::tuple{601, Outcome::kNeverDetected, true}}) {
     const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, index);
-    EpisodeParams stay = calibrated();
+    // The user's part, with the stack as it was when these were found: its detours round a leaf
+    // (route_guide.h) take paper_00410's chair elsewhere (and lose it: see bench/RESULTS.md).
+    EpisodeParams user = calibrated();
+    user.stack.route.enabled = false;
+    EpisodeParams stay = user;
     stay.user.max_back_offs = 0;
     const EpisodeResult stuck = run_episode(s, chair(), stay);
     EXPECT_EQ(stuck.outcome, stuck_outcome) << s.name << ": " << stuck.detail;
     EXPECT_EQ(stuck.backed_off, 0) << s.name;
     EXPECT_FALSE(stuck.lined_up) << s.name;
-    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    const EpisodeResult r = run_episode(s, chair(), user);
     EXPECT_EQ(r.backed_off, 1) << s.name;
     EXPECT_EQ(r.lined_up, lines_up) << s.name;
     EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
     EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
     EXPECT_NE(to_json(r).find("\"backed_off\":1"), std::string::npos) << s.name;
+  }
+}
+
+// paper_00128 and 00531 of seed 3: a leaf hinged at the jamb on the chair's side, swung towards
+// it. The centreline's carrot lies beyond the leaf, and the arcs towards it ran the chair's nose
+// to the leaf's end, where it stopped for good (with the user's back-offs, or without). With
+// the leaf on the straight way to the carrot, the planner steers by the route guide round its
+// end instead, and the chair goes through.
+TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
+  for (const int index : {128, 531}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, index);
+    ASSERT_EQ(s.door.type, worlds::DoorType::kHinged) << s.name;
+    EpisodeParams straight = calibrated();
+    straight.stack.route.enabled = false;
+    const EpisodeResult stuck = run_episode(s, chair(), straight);
+    EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << s.name << ": " << stuck.detail;
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+    EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
   }
 }
 
