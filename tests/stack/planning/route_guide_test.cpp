@@ -7,6 +7,7 @@
 
 #include "stack/planning/door_path.h"
 #include "stack/planning/local_planner.h"
+#include "tests/support/costmap_scene.h"
 
 namespace copilot {
 namespace {
@@ -15,29 +16,12 @@ using Pose = Transform2<frame::Odom, frame::Vehicle>;
 
 Polygon2 chair_footprint() { return Polygon2::rectangle({-0.495, -0.305}, {0.495, 0.305}); }
 
-// A 12 cm wall along y at x in [0, 0.12] with an 92 cm opening centred on y = 0, and a leaf
+// A 12 cm wall along y at x in [0, 0.12] with a 92 cm opening centred on y = 0, and a leaf
 // hinged at its left jamb, swung 90 degrees towards the approaching chair (paper_00128 of seed 3).
-struct Scene {
-  std::vector<Polygon2> parts{Polygon2::rectangle({0.0, -4.0}, {0.12, -0.46}), Polygon2::rectangle({0.0, 0.46}, {0.12, 4.0}),
-                              Polygon2::rectangle({-0.88, 0.46}, {0.0, 0.505})};
-  void draw(RollingCostmap& map) const {
-    const double r = map.params().resolution_m;
-    for (int iy = 0; iy < map.cells(); ++iy) {
-      for (int ix = 0; ix < map.cells(); ++ix) {
-        const Eigen::Vector2d c = map.origin_m() + r * Eigen::Vector2d(ix + 0.5, iy + 0.5);
-        const Polygon2 cell = Polygon2::rectangle(c - Eigen::Vector2d::Constant(0.5 * r), c + Eigen::Vector2d::Constant(0.5 * r));
-        for (const auto& p : parts) {
-          if (p.intersects(cell)) map.set_occupied(c, true);
-        }
-      }
-    }
-    map.refresh();
-  }
-  bool touches(const Polygon2& footprint) const {
-    for (const auto& p : parts) {
-      if (p.intersects(footprint)) return true;
-    }
-    return false;
+struct Scene : copilot::testing::CostmapScene {
+  Scene() {
+    parts = {Polygon2::rectangle({0.0, -4.0}, {0.12, -0.46}), Polygon2::rectangle({0.0, 0.46}, {0.12, 4.0}),
+             Polygon2::rectangle({-0.88, 0.46}, {0.0, 0.505})};
   }
 };
 
