@@ -105,15 +105,20 @@ void BM_RouteGuidePlusPlan(benchmark::State& state) {
   const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
   RouteGuide guide;
   int trajectories = 0;
+  const bool plan = state.range(0) != 0;
   for (auto _ : state) {
     guide.build(map, path.goal_m, {0.0, 0.2}, {});
-    const PlanResult r = planner.plan(map, path, Pose(0.0, 0.2, 0.1), {0.3, 0.0}, &guide);
-    trajectories = r.evaluated;
-    benchmark::DoNotOptimize(r.cost);
+    if (plan) {
+      const PlanResult r = planner.plan(map, path, Pose(0.0, 0.2, 0.1), {0.3, 0.0}, &guide);
+      trajectories = r.evaluated;
+      benchmark::DoNotOptimize(r.cost);
+    }
+    benchmark::DoNotOptimize(guide.carrot());
   }
   state.counters["trajectories"] = trajectories;
 }
-BENCHMARK(BM_RouteGuidePlusPlan)->Unit(benchmark::kMillisecond);
+// Arg 0: the guide alone; 1: the guide and the planning cycle.
+BENCHMARK(BM_RouteGuidePlusPlan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

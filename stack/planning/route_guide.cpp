@@ -30,6 +30,10 @@ namespace {
 constexpr double kNearChair_m = 0.3;
 constexpr double kInsideFactor = 50.0;
 constexpr double kTouching_m = 0.05;
+// The search goes this far (in cost, ~metres in the open) past the chair's cell: a trajectory
+// ends at most 0.8 m from the chair (2 s at 0.4 m/s).
+constexpr float kBeyond = 3.0f;
+constexpr double kReach_m = 2.0;
 }  // namespace
 
 bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
@@ -50,51 +54,70 @@ bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goa
   int gx = 0, gy = 0, fx = 0, fy = 0;
   if (!cell_of(goal, gx, gy) || !cell_of(from, fx, fy)) return false;
 
-  // Per cell: the factor on a step's length (infinite: impassable), from its clearance.
-  std::vector<float> factor(n);
-  std::vector<float> clearance(n);
-  for (int iy = 0; iy < n_; ++iy) {
-    for (int ix = 0; ix < n_; ++ix) {
-      const std::size_t i = idx(ix, iy);
-      const double d = costmap.distance_m(centre(ix, iy)) - 0.5 * resolution_m_;  // to the obstacle cell's edge
-      clearance[i] = static_cast<float>(d);
-      double f = 1.0 + params.penalty * std::exp(-std::max(d - params.clearance_m, 0.0) / params.decay_m);
-      // Nearer an obstacle than the clearance: impassable, but round the chair itself (it may
-      // stand there, beside a wall) at a heavy cost, so that the route starts where it stands.
-      const bool near_chair = (centre(ix, iy) - from).norm() <= kNearChair_m;
-      if (d < params.clearance_m) f = near_chair ? f * kInsideFactor : std::numeric_limits<double>::infinity();
-      factor[i] = d < kTouching_m ? std::numeric_limits<float>::infinity() : static_cast<float>(f);
-    }
-  }
+  // Per cell, computed when the search first reaches it: its clearance, and from it the factor
+  // on a step's length (infinite: impassable).
+  const auto clearance_at = [&](int ix, int iy) {
+    return static_cast<float>(costmap.distance_m(centre(ix, iy)) - 0.5 * resolution_m_);  // to the obstacle cell's edge
+  };
+  const float unset = -1.0f;
+  factor_.assign(n, unset);
+  // Only within kReach_m of the straight line from the chair to the goal: a way round a leaf
+  // or a table runs near it, and a route farther out would be no detour to follow.
+  const Eigen::Vector2d chord = goal - from;
+  const double chord_sq = std::max(chord.squaredNorm(), 1e-12);
+  const auto within_reach = [&](int ix, int iy) {
+    const Eigen::Vector2d c = centre(ix, iy);
+    const double t = std::clamp((c - from).dot(chord) / chord_sq, 0.0, 1.0);
+    return (c - from - t * chord).squaredNorm() <= kReach_m * kReach_m;
+  };
+  const auto factor = [&](int ix, int iy) {
+    float& f = factor_[idx(ix, iy)];
+    if (f != unset) return f;
+    if (!within_reach(ix, iy)) return f = std::numeric_limits<float>::infinity();
+    const double d = clearance_at(ix, iy);
+    double k = 1.0 + params.penalty * std::exp(-std::max(d - params.clearance_m, 0.0) / params.decay_m);
+    // Nearer an obstacle than the clearance: impassable, but round the chair itself (it may
+    // stand there, beside a wall) at a heavy cost, so that the route starts where it stands.
+    const bool near_chair = (centre(ix, iy) - from).norm() <= kNearChair_m;
+    if (d < params.clearance_m) k = near_chair ? k * kInsideFactor : std::numeric_limits<double>::infinity();
+    f = d < kTouching_m ? std::numeric_limits<float>::infinity() : static_cast<float>(k);
+    return f;
+  };
 
-  // Dijkstra from the goal, 8-connected; a step costs its length times the mean of its two cells' factors.
+  // Dijkstra from the goal, 8-connected; a step costs its length times the mean of its two
+  // cells' factors. It stops kBeyond past the chair's own cost: the planner reads the function
+  // only where a trajectory can end, a horizon's travel from the chair.
   cost_.assign(n, std::numeric_limits<float>::infinity());
   using Entry = std::pair<float, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  const std::size_t g = idx(gx, gy);
+  const std::size_t g = idx(gx, gy), f0 = idx(fx, fy);
   cost_[g] = 0.0f;
   open.push({0.0f, g});
   constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const float diag = static_cast<float>(resolution_m_ * std::sqrt(2.0)), straight = static_cast<float>(resolution_m_);
+  float limit = std::numeric_limits<float>::infinity();
   while (!open.empty()) {
     const auto [c, i] = open.top();
     open.pop();
     if (c > cost_[i]) continue;
+    if (c > limit) break;
+    if (i == f0) limit = c + kBeyond;
     const int ix = static_cast<int>(i % static_cast<std::size_t>(n_)), iy = static_cast<int>(i / static_cast<std::size_t>(n_));
+    const float fi = factor(ix, iy);
     for (int k = 0; k < 8; ++k) {
       const int jx = ix + kDx[k], jy = iy + kDy[k];
       if (jx < 0 || jy < 0 || jx >= n_ || jy >= n_) continue;
+      const float fj = factor(jx, jy);
+      if (!std::isfinite(fj)) continue;
       const std::size_t j = idx(jx, jy);
-      if (!std::isfinite(factor[j])) continue;
-      const float step = (k < 4 ? straight : diag) * 0.5f * (factor[i] + factor[j]);
+      const float step = (k < 4 ? straight : diag) * 0.5f * (fi + fj);
       if (c + step < cost_[j]) {
         cost_[j] = c + step;
         open.push({cost_[j], j});
       }
     }
   }
-  const std::size_t f0 = idx(fx, fy);
   if (!std::isfinite(cost_[f0])) return false;
 
   // The route: steepest descent from the chair's cell.
@@ -123,7 +146,7 @@ bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goa
   // The carrot: the farthest route point the chair sees in a straight line, every sample of it
   // at least the clearance off obstacles (near the chair, where it may stand nearer, as clear as
   // the chair's own cell).
-  const float need = static_cast<float>(params.clearance_m), need_near = std::min(need, clearance[f0]);
+  const float need = static_cast<float>(params.clearance_m), need_near = std::min(need, clearance_at(fx, fy));
   const auto in_sight = [&](const Eigen::Vector2d& q) {
     const double len = (q - from).norm();
     const int samples = std::max(1, static_cast<int>(std::ceil(len / (0.5 * resolution_m_))));
@@ -131,7 +154,7 @@ bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goa
       int sx = 0, sy = 0;
       const Eigen::Vector2d at = from + (q - from) * (static_cast<double>(s) / samples);
       if (!cell_of(at, sx, sy)) return false;
-      if (clearance[idx(sx, sy)] < ((at - from).norm() <= kNearChair_m ? need_near : need)) return false;
+      if (clearance_at(sx, sy) < ((at - from).norm() <= kNearChair_m ? need_near : need)) return false;
     }
     return true;
   };

@@ -2,10 +2,11 @@
 // A way round what stands between the chair and the door: a navigation function
 // on the costmap (the cost of the shortest 8-connected way from each cell to the
 // goal G, as in Brock & Khatib's global dynamic window), and a carrot on the
-// route it descends. The local planner steers by it only after its ordinary
-// centreline terms left it without a trajectory (Copilot: a detour), e.g. with
-// the chair's nose at the end of a leaf swung towards it: the centreline carrot
-// lies beyond the leaf, and the way there runs round the leaf's end.
+// route it descends. Copilot has the local planner steer by it (a detour) while
+// something stands on the straight way to the centreline's carrot before the
+// door, e.g. a leaf swung towards the chair on its side of the opening: the arcs
+// towards the centreline's carrot would run the chair's nose to the leaf's end,
+// and the way on runs round it.
 
 #include <limits>
 #include <vector>
@@ -50,7 +51,8 @@ class RouteGuide {
   int n_{0};
   double resolution_m_{0.05};
   Eigen::Vector2d origin_m_{Eigen::Vector2d::Zero()};
-  std::vector<float> cost_;  // per cell; infinity: unreachable or inside the clearance
+  std::vector<float> cost_;    // per cell; infinity: unreachable, inside the clearance, or not searched (far past the chair)
+  std::vector<float> factor_;  // per cell: the step-length factor, computed as the search reaches it
   std::vector<Eigen::Vector2d> route_;
   Eigen::Vector2d carrot_{Eigen::Vector2d::Zero()};
   bool valid_{false};
