@@ -95,8 +95,9 @@ void BM_CostmapUpdatePlusPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_CostmapUpdatePlusPlan)->Unit(benchmark::kMillisecond);
 
-// A detour cycle: the route guide's navigation function over the whole 8 m grid (25,600 cells),
-// its carrot, and the planning cycle steered by it. Compare with BM_LocalPlan.
+// A detour cycle: the route guide's navigation function (searched within 2 m of the line from
+// the chair to G on the 8 m grid), its carrot, and the planning cycle steered by it. Compare with
+// BM_LocalPlan.
 void BM_RouteGuidePlusPlan(benchmark::State& state) {
   RollingCostmap map({}, chair().footprint);
   const ObstacleScan scan = doorway_scan();

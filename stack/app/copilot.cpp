@@ -214,11 +214,11 @@ void Copilot::plan(double t_s) {
   const VelocityCommand now{odometry_.speed_mps(), odometry_.yaw_rate_rps()};
   const auto in_the_way = [&] {
     const Eigen::Vector2d from = T.translation_m, to = planner_.carrot(*status_.path, from);
-    const double len = (to - from).norm(), step = 0.5 * costmap_.params().resolution_m;
-    for (double s = step; s < len; s += step) {
+    const double len = (to - from).norm(), half_cell = 0.5 * costmap_.params().resolution_m;
+    for (double s = half_cell; s < len; s += half_cell) {
       const Eigen::Vector2d q = from + (s / len) * (to - from);
       if (status_.path->past_sill_m(q) > -config_.route.before_sill_m) break;
-      if (costmap_.distance_m(q) - step < config_.route.clearance_m) return true;
+      if (costmap_.distance_m(q) - half_cell < config_.route.clearance_m) return true;  // from the cell's edge
     }
     return false;
   };

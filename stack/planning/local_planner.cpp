@@ -73,7 +73,6 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   const LocalPlannerParams& p = params_;
   // The dynamic window: what one period's acceleration reaches, inside the sample limits.
   const double v_lo = std::clamp(current.v_mps - p.acc_mps2 * p.period_s, p.v_min_mps, p.v_max_mps);
-  const bool detour = guide != nullptr && guide->valid();
   const double v_hi = std::clamp(current.v_mps + p.acc_mps2 * p.period_s, p.v_min_mps, p.v_max_mps);
   const double w_lo = std::clamp(current.w_rps - p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
   const double w_hi = std::clamp(current.w_rps + p.acc_rps2 * p.period_s, -p.w_max_rps, p.w_max_rps);
@@ -96,13 +95,11 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
   VelocityCommand best_cmd;
-  // The heading error to the carrot at the end of a trajectory ending at e with heading yaw.
+  // The heading error to the carrot (the route's, on a detour) at the end of a trajectory ending
+  // at e with heading yaw.
+  const bool detour = guide != nullptr && guide->valid();
   const auto heading_error = [&](const Eigen::Vector2d& e, double yaw) {
-    if (detour) {
-      const Eigen::Vector2d to_carrot = guide->carrot() - e;
-      return std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - yaw));
-    }
-    const Eigen::Vector2d to_carrot = carrot(path, e) - e;
+    const Eigen::Vector2d to_carrot = (detour ? guide->carrot() : carrot(path, e)) - e;
     return std::abs(wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - yaw));
   };
   // A spot turn must end at least spot_turn_gain_rad nearer the carrot's bearing than this.

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <queue>
-#include <utility>
 
 #include "stack/core/yaml_params.h"
 
@@ -21,6 +19,7 @@ void load(ParamReader& r, RouteGuideParams& p) {
   r.ensure(p.penalty >= 0.0, "penalty", "must not be negative");
   r.ensure(p.decay_m > 0.0, "decay_m", "must be positive");
   r.ensure(p.carrot_max_m > 0.0, "carrot_max_m", "must be positive");
+  r.ensure(p.before_sill_m >= 0.0, "before_sill_m", "must not be negative");
 }
 
 namespace {
@@ -88,18 +87,23 @@ bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goa
   // cells' factors. It stops kBeyond past the chair's own cost: the planner reads the function
   // only where a trajectory can end, a horizon's travel from the chair.
   cost_.assign(n, std::numeric_limits<float>::infinity());
-  using Entry = std::pair<float, std::size_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  // The open set: a min-heap on the reused open_ (no allocation once it has grown).
+  open_.clear();
+  const auto push = [&](float c, std::size_t i) {
+    open_.push_back({c, i});
+    std::push_heap(open_.begin(), open_.end(), std::greater<>{});
+  };
   const std::size_t g = idx(gx, gy), f0 = idx(fx, fy);
   cost_[g] = 0.0f;
-  open.push({0.0f, g});
+  push(0.0f, g);
   constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const float diag = static_cast<float>(resolution_m_ * std::sqrt(2.0)), straight = static_cast<float>(resolution_m_);
   float limit = std::numeric_limits<float>::infinity();
-  while (!open.empty()) {
-    const auto [c, i] = open.top();
-    open.pop();
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), std::greater<>{});
+    const auto [c, i] = open_.back();
+    open_.pop_back();
     if (c > cost_[i]) continue;
     if (c > limit) break;
     if (i == f0) limit = c + kBeyond;
@@ -114,7 +118,7 @@ bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goa
       const float step = (k < 4 ? straight : diag) * 0.5f * (fi + fj);
       if (c + step < cost_[j]) {
         cost_[j] = c + step;
-        open.push({cost_[j], j});
+        push(cost_[j], j);
       }
     }
   }
@@ -158,14 +162,14 @@ bool RouteGuide::build(const RollingCostmap& costmap, const Eigen::Vector2d& goa
     }
     return true;
   };
-  carrot_ = route_.size() > 1 ? route_[std::min<std::size_t>(4, route_.size() - 1)] : goal;  // ~0.2 m on, if none is in sight
+  // (None in sight: ~0.2 m on. No route point past the chair's: it stands in the goal's cell.)
+  carrot_ = route_.size() > 1 ? route_[std::min<std::size_t>(4, route_.size() - 1)] : goal;
   for (std::size_t k = route_.size(); k-- > 1;) {
     if (in_sight(route_[k])) {
       carrot_ = route_[k];
       break;
     }
   }
-  if (route_.size() == 1) carrot_ = goal;  // the chair stands in the goal's cell
   valid_ = true;
   return true;
 }

@@ -8,7 +8,9 @@
 // towards the centreline's carrot would run the chair's nose to the leaf's end,
 // and the way on runs round it.
 
+#include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,8 +43,8 @@ class RouteGuide {
   bool build(const RollingCostmap& costmap, const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
              const RouteGuideParams& params);
   bool valid() const { return valid_; }
-  // The navigation function at p, interpolated between cell centres (kUnreachable off the grid
-  // or where no way leads to the goal).
+  // The navigation function at p, interpolated between cell centres (kUnreachable off the grid,
+  // where no way leads to the goal, or where the search did not go).
   double cost_to_go(const Eigen::Vector2d& p) const;
   const Eigen::Vector2d& carrot() const { return carrot_; }
   const std::vector<Eigen::Vector2d>& route() const { return route_; }  // from `from` towards the goal (for drawing)
@@ -53,6 +55,7 @@ class RouteGuide {
   Eigen::Vector2d origin_m_{Eigen::Vector2d::Zero()};
   std::vector<float> cost_;    // per cell; infinity: unreachable, inside the clearance, or not searched (far past the chair)
   std::vector<float> factor_;  // per cell: the step-length factor, computed as the search reaches it
+  std::vector<std::pair<float, std::size_t>> open_;  // the search's open set (a heap), kept between builds
   std::vector<Eigen::Vector2d> route_;
   Eigen::Vector2d carrot_{Eigen::Vector2d::Zero()};
   bool valid_{false};
