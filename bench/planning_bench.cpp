@@ -79,6 +79,26 @@ void BM_LocalPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_LocalPlan)->Unit(benchmark::kMillisecond);
 
+// A braking cycle (brake_fallback): at 0.4 m/s towards the wall beside the opening, every arc of
+// the window runs into it, and the window's turns are tried again braking to v_min_mps.
+void BM_LocalPlanBraking(benchmark::State& state) {
+  RollingCostmap map({}, chair().footprint);
+  const ObstacleScan scan = doorway_scan();
+  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  const LocalPlanner planner;
+  const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {1.0, 1.0}, {});
+  const Pose pose(1.0, 1.0, 0.0);
+  if (!planner.plan(map, path, pose, {0.4, 0.0}).braking) state.SkipWithError("not a braking cycle");
+  int trajectories = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.plan(map, path, pose, {0.4, 0.0});
+    trajectories = r.evaluated;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["trajectories"] = trajectories;
+}
+BENCHMARK(BM_LocalPlanBraking)->Unit(benchmark::kMillisecond);
+
 void BM_CostmapUpdatePlusPlan(benchmark::State& state) {
   RollingCostmap map({}, chair().footprint);
   const ObstacleScan scan = doorway_scan();

@@ -25,6 +25,7 @@ planner:
   w_samples: 21
   horizon_s: 2.0
   spot_turn_gain_rad: 0.05    # from standstill, turns on the spot that face the way on by this much more (0: forward arcs only)
+  brake_fallback: true        # nothing admissible at speed: the window's turns, braking to v_min_mps (false: stop)
 
 route:                        # detours round what stands on the way to the centreline (stack/planning/route_guide.h)
   enabled: true               # false: only the centreline terms steer (the chair stops where they leave it no trajectory)

@@ -31,6 +31,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.field("c_max", p.c_max);
   r.field("escape_gain_m", p.escape_gain_m);
   r.field("spot_turn_gain_rad", p.spot_turn_gain_rad);
+  r.field("brake_fallback", p.brake_fallback);
   r.field("w_route", p.w_route);
   r.ensure(p.v_min_mps >= 0.0 && p.v_max_mps >= p.v_min_mps, "v_max_mps", "need 0 <= v_min_mps <= v_max_mps");
   r.ensure(p.w_max_rps >= 0.0, "w_max_rps", "must not be negative");
@@ -58,6 +59,22 @@ void advance(Transform2<frame::Odom, frame::Vehicle>& q, double v, double w, dou
   q.yaw_rad = wrap_angle(q.yaw_rad + w * dt);
 }
 
+// A trajectory's speed profile: from v0, down (at acc) to v_end, then v_end (a constant arc:
+// v0 = v_end). Distance covered by time t.
+struct SpeedProfile {
+  double v0{0.0}, v_end{0.0}, acc{1.0};
+  double distance(double t) const {
+    const double t_brake = std::min(t, (v0 - v_end) / acc);
+    return v0 * t_brake - 0.5 * acc * t_brake * t_brake + v_end * (t - t_brake);
+  }
+  // The time at which distance d is covered (d no more than the distance at infinity).
+  double time_for(double d) const {
+    const double t_brake = (v0 - v_end) / acc, d_brake = distance(t_brake);
+    if (d <= d_brake) return (v0 - std::sqrt(std::max(v0 * v0 - 2.0 * acc * d, 0.0))) / acc;
+    return v_end > 0.0 ? t_brake + (d - d_brake) / v_end : t_brake;
+  }
+};
+
 }  // namespace
 
 Eigen::Vector2d LocalPlanner::carrot(const DoorPath& path, const Eigen::Vector2d& e) const {
@@ -80,11 +97,17 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   // A trajectory runs for the horizon, or until it has covered the way left to the goal (plus a
   // margin): the chair stops there, so what lies beyond (a corridor's far wall) does not matter.
   const double to_goal = std::max(path.remaining_m(pose.translation_m), 0.0) + p.goal_margin_m;
-  const auto horizon_for = [&](double v) { return std::abs(v) * p.horizon_s > to_goal ? to_goal / std::abs(v) : p.horizon_s; };
+  const auto horizon_for = [&](const SpeedProfile& s) {
+    return s.distance(p.horizon_s) > to_goal ? s.time_for(to_goal) : p.horizon_s;
+  };
   // Fewer footprint checks on short, straight trajectories: every check_spacing_m or check_angle_rad.
-  const auto steps_for = [&](double v, double w, double horizon) {
-    const double n = std::max(std::abs(v) * horizon / p.check_spacing_m, std::abs(w) * horizon / p.check_angle_rad);
+  const auto steps_for = [&](double length, double w, double horizon) {
+    const double n = std::max(length / p.check_spacing_m, std::abs(w) * horizon / p.check_angle_rad);
     return std::clamp(static_cast<int>(std::ceil(n)), 1, max_steps);
+  };
+  // Moves q from the trajectory's time t0 on by dt (braking: at the profile's mean speed over it).
+  const auto move = [](Transform2<frame::Odom, frame::Vehicle>& q, const SpeedProfile& s, double w, double t0, double dt) {
+    advance(q, s.v0 == s.v_end ? s.v0 : (s.distance(t0 + dt) - s.distance(t0)) / dt, w, dt);
   };
 
   // Standing within the margin already: only trajectories that ease out of it (escape_gain_m).
@@ -95,6 +118,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
   VelocityCommand best_cmd;
+  SpeedProfile best_profile;
   // The heading error to the carrot (the route's, on a detour) at the end of a trajectory ending
   // at e with heading yaw.
   const bool detour = guide != nullptr && guide->valid();
@@ -107,14 +131,15 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   // Each trajectory's end terms first (cheap), then its footprint checks only if it can still
   // beat the best so far: C_obst >= 0 only adds, so this prunes without changing the choice.
   std::vector<Transform2<frame::Odom, frame::Vehicle>> poses(static_cast<std::size_t>(max_steps));
-  const auto consider = [&](double v, double w, bool spot_turn) {
+  // A trajectory: speed profile s (a constant arc, or braking), turn rate w, the command it issues.
+  const auto consider = [&](const SpeedProfile& s, double w, const VelocityCommand& command, bool spot_turn) {
     ++best.evaluated;
     Transform2<frame::Odom, frame::Vehicle> q = pose;
-    const double horizon = horizon_for(v);
-    const int steps = steps_for(v, w, horizon);
+    const double horizon = horizon_for(s);
+    const int steps = steps_for(s.distance(horizon), w, horizon);
     const double dt = horizon / steps;
     for (int k = 0; k < steps; ++k) {
-      advance(q, v, w, dt);
+      move(q, s, w, k * dt, dt);
       poses[static_cast<std::size_t>(k)] = q;
     }
     const Eigen::Vector2d e = q.translation_m;
@@ -142,11 +167,11 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       }
       // Checked every centimetre of travel and every 0.01 rad of turn: this close to an
       // obstacle, the 5 cm / 0.08 rad spacing of the ordinary checks could step over a cell.
-      const int fine = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(v) * horizon / 0.01, std::abs(w) * horizon / 0.01))));
+      const int fine = std::max(1, static_cast<int>(std::ceil(std::max(s.distance(horizon) / 0.01, std::abs(w) * horizon / 0.01))));
       Transform2<frame::Odom, frame::Vehicle> f = pose;
       const double fdt = horizon / fine;
       for (int k = 0; k < fine && !discarded; ++k) {
-        advance(f, v, w, fdt);
+        move(f, s, w, k * fdt, fdt);
         const double d = costmap.footprint_clearance_m(f);
         discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m);
       }
@@ -175,21 +200,35 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
     if (c < best.cost) {
       best.cost = c;
       best.obstacle_cost = c_obst;
-      best_cmd = {v, w};
+      best_cmd = command;
+      best_profile = s;
       best.valid = true;
     }
   };
+  const auto arc = [&](double v) { return SpeedProfile{v, v, p.acc_mps2}; };
   for (int iv = 0; iv < p.v_samples; ++iv) {
     const double v = sample(v_lo, v_hi, iv, p.v_samples);
-    for (int iw = 0; iw < p.w_samples; ++iw) consider(v, sample(w_lo, w_hi, iw, p.w_samples), false);
+    for (int iw = 0; iw < p.w_samples; ++iw) {
+      const double w = sample(w_lo, w_hi, iw, p.w_samples);
+      consider(arc(v), w, {v, w}, false);
+    }
   }
   // Turns on the spot, when the chair can stop within the period (and the samples above do not
   // already hold v = 0).
   if (p.spot_turn_gain_rad > 0.0 && v_lo > 0.0 && std::abs(current.v_mps) <= p.acc_mps2 * p.period_s + 1e-9) {
     for (int iw = 0; iw < p.w_samples; ++iw) {
       const double w = sample(w_lo, w_hi, iw, p.w_samples);
-      if (std::abs(w) > 1e-6) consider(0.0, w, true);
+      if (std::abs(w) > 1e-6) consider(arc(0.0), w, {0.0, w}, true);
     }
+  }
+  // Nothing admissible at speed: the same turns, braking to v_min_mps.
+  const double v_from = std::min(current.v_mps, p.v_max_mps);
+  if (!best.valid && p.brake_fallback && v_lo > p.v_min_mps) {
+    for (int iw = 0; iw < p.w_samples; ++iw) {
+      const double w = sample(w_lo, w_hi, iw, p.w_samples);
+      consider(SpeedProfile{v_from, p.v_min_mps, p.acc_mps2}, w, {v_lo, w}, false);
+    }
+    best.braking = best.valid;
   }
   if (!best.valid) return best;
   best.command = best_cmd;
@@ -197,7 +236,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   best.trajectory.reserve(static_cast<std::size_t>(max_steps) + 1);
   best.trajectory.push_back(q);
   for (int k = 0; k < max_steps; ++k) {
-    advance(q, best_cmd.v_mps, best_cmd.w_rps, p.step_s);
+    move(q, best_profile, best_cmd.w_rps, k * p.step_s, p.step_s);
     best.trajectory.push_back(q);
   }
   return best;

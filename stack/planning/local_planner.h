@@ -52,6 +52,13 @@ struct LocalPlannerParams {
   // v_min_mps swings the nose into it, the chair turns towards the centreline first. 0: no
   // turns on the spot (the paper's forward-only samples).
   double spot_turn_gain_rad{0.05};
+  // Where no trajectory above is admissible and the chair is faster than v_min_mps, each w of the
+  // window is tried once more with the chair braking at acc_mps2 down to v_min_mps and going on
+  // at that speed for the rest of the horizon (the command issued: the window's lowest speed).
+  // At speed, beside a leaf's end, every constant arc of the window may run into it while the
+  // same turn, slowed, curves clear: the chair slows as it turns instead of stopping. false:
+  // stop there, as the paper's planner does.
+  bool brake_fallback{true};
   // With a route guide (a detour): C_goal + C_path become w_route x the navigation function at the
   // end point, and the heading term points at the route's carrot instead of the centreline's.
   double w_route{1.0};
@@ -71,6 +78,7 @@ struct PlanResult {
   int evaluated{0};
   int discarded{0};          // footprint overlaps an obstacle (C_obst over c_max), or a turn on the spot without progress
   int pruned{0};             // could no longer beat the best (their footprint checks cut short)
+  bool braking{false};       // the command is a braking trajectory's (brake_fallback)
   std::vector<Transform2<frame::Odom, frame::Vehicle>> trajectory;  // the chosen one, for drawing
 };
 

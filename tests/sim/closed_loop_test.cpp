@@ -239,6 +239,25 @@ TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   }
 }
 
+// paper_00438 and 00555 of seed 3: at 0.3-0.4 m/s, the chair's side a few centimetres from a
+// leaf's end (00438, going round it) or from a jamb (00555, turning into a 0.89 m frame), every
+// arc of the dynamic window held for the horizon ran into it: no trajectory, a stop, and from
+// standstill no arc either. Braking as it turns (brake_fallback), the chair curves clear of it
+// and goes through.
+TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
+  for (const int index : {438, 555}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, index);
+    EpisodeParams no_braking = calibrated();
+    no_braking.stack.planner.brake_fallback = false;
+    const EpisodeResult stuck = run_episode(s, chair(), no_braking);
+    EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << s.name << ": " << stuck.detail;
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+    EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
+  }
+}
+
 // hard_00020 and 00032: walls 0.44 and 0.33 m thick, and a leaf leaning over the passage
 // beside where G is. The goal used to come back towards the sill for what stood beside the
 // footprint there, to 0.79 m past it, where the chair's rear was still inside the wall when the

@@ -27,14 +27,17 @@ struct Outcome {
   double min_clearance_m{1e9};
   double time_s{0.0};
   int spot_turns{0};
+  int braking{0};       // cycles that issued a braking trajectory's command
+  double min_v_mps{1e9};
 };
 
 // Closed loop on a kinematic unicycle: the planner's command applied for one period, again and again.
-Outcome drive(const Pose& start, const RollingCostmap& map, const Wall& wall, const LocalPlanner& planner) {
+Outcome drive(const Pose& start, const RollingCostmap& map, const Wall& wall, const LocalPlanner& planner,
+             const VelocityCommand& initial = {}) {
   const DoorPathParams pp;
   const Polygon2 fp = chair_footprint();
   Pose q = start;
-  VelocityCommand cur;
+  VelocityCommand cur = initial;
   Outcome o;
   for (int k = 0; k < 600; ++k) {
     const DoorPath path = make_door_path({0.0, 0.0}, 0.0, 0.82, q.translation_m, pp);
@@ -51,6 +54,8 @@ Outcome drive(const Pose& start, const RollingCostmap& map, const Wall& wall, co
     EXPECT_GE(r.evaluated, 400);
     cur = r.command;
     if (cur.v_mps == 0.0) ++o.spot_turns;
+    if (r.braking) ++o.braking;
+    o.min_v_mps = std::min(o.min_v_mps, cur.v_mps);
     for (int s = 0; s < 10; ++s) {  // 10 ms steps of the same arc
       const double mid = q.yaw_rad + 0.5 * cur.w_rps * 0.01;
       q.translation_m += cur.v_mps * 0.01 * Eigen::Vector2d(std::cos(mid), std::sin(mid));
@@ -223,6 +228,55 @@ TEST(LocalPlanner, TurnsOnTheSpotOnlyWhenItCanStopWithinOnePeriod) {
   ASSERT_TRUE(still.valid);
   EXPECT_EQ(still.command.v_mps, 0.0);  // facing away from the door: the turn on the spot wins
   EXPECT_LT(still.command.w_rps, 0.0);  // towards it, clockwise
+}
+
+// A wall across the way 0.5 m ahead of the chair's front while it drives at 0.4 m/s: every
+// arc of the dynamic window (0.35 .. 0.45 m/s held for the 2 s horizon: 0.7 m or more) runs
+// into it. Braking at acc_mps2 down to v_min_mps covers 0.29 m: that one is admissible, and it
+// issues the window's lowest speed. Without brake_fallback: no trajectory, stop.
+TEST(LocalPlanner, BrakesWhereEveryArcOfTheWindowRunsIntoSomething) {
+  RollingCostmap map({}, chair_footprint());
+  copilot::testing::CostmapScene across;
+  across.parts = {Polygon2::rectangle({0.0, -1.5}, {0.12, 1.5})};
+  across.draw(map);
+  const DoorPath path = make_door_path({0.06, 0.0}, 0.0, 0.9, {-1.0, 0.0}, {});
+  const Pose pose(-1.0, 0.0, 0.0);
+  const LocalPlannerParams p;
+  const VelocityCommand fast{0.4, 0.0};
+
+  const PlanResult r = LocalPlanner{}.plan(map, path, pose, fast);
+  ASSERT_TRUE(r.valid);
+  EXPECT_TRUE(r.braking);
+  EXPECT_NEAR(r.command.v_mps, fast.v_mps - p.acc_mps2 * p.period_s, 1e-12);
+  EXPECT_GT(r.evaluated, p.v_samples * p.w_samples);  // the braking trajectories too
+  ASSERT_FALSE(r.trajectory.empty());
+  for (const auto& q : r.trajectory) EXPECT_FALSE(map.footprint_collides(q)) << q.x();
+  // The drawn trajectory slows: 0.29 m over the horizon, not 0.7 m.
+  EXPECT_NEAR(r.trajectory.back().x() - pose.x(), 0.29, 0.01);
+
+  LocalPlannerParams stop = p;
+  stop.brake_fallback = false;
+  const PlanResult s = LocalPlanner{stop}.plan(map, path, pose, fast);
+  EXPECT_FALSE(s.valid);
+  EXPECT_EQ(s.evaluated, p.v_samples * p.w_samples);
+
+  // At v_min_mps there is nothing to brake to: only the window's arcs.
+  const PlanResult slow = LocalPlanner{}.plan(map, path, Pose(-0.6, 0.0, 0.0), {p.v_min_mps, 0.0});
+  EXPECT_FALSE(slow.braking);
+}
+
+// Driven on, cycle after cycle, at the wall: the chair slows to v_min_mps and stops short of it
+// without touching it (the kinematic loop issues each command for one period).
+TEST(LocalPlanner, BrakingCycleAfterCycleStopsShortOfTheWall) {
+  RollingCostmap map({}, chair_footprint());
+  Wall across;
+  across.parts = {Polygon2::rectangle({0.0, -1.5}, {0.12, 1.5})};
+  across.draw(map);
+  const Outcome o = drive(Pose(-1.0, 0.0, 0.0), map, across, LocalPlanner{}, {0.4, 0.0});
+  EXPECT_TRUE(o.stuck);
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.braking, 0);
+  EXPECT_NEAR(o.min_v_mps, LocalPlannerParams{}.v_min_mps, 1e-9);
 }
 
 }  // namespace
