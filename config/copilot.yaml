@@ -3,7 +3,7 @@
 # defaults documented beside each field in the C++ structs (stack/*/…_params).
 control_period_s: 0.01        # MOTOR_DEMAND at 100 Hz
 planning_period_s: 0.1        # local planner at 10 Hz
-commit_distance_m: 2.5        # keep the committed door this close to it when the jambs leave the view
+commit_distance_m: 3.0        # keep the committed door this close to it when the jambs leave the view
 goal_tolerance_m: 0.05
 
 tracker:

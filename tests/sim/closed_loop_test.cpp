@@ -258,6 +258,23 @@ TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
   }
 }
 
+// paper_00491 of seed 3: the user pressed 2.5 m from a 1.50 m door with a leaf swung towards the
+// chair between them. Going round the leaf's end (a detour), the chair turned so far that the
+// jambs left the view, 2.53 m from the door: beyond commit_distance_m 2.5 that ended the
+// traversal ("door lost"). Kept within 3.0 m, the committed door (held in the odometry frame)
+// steers it round the leaf and through.
+TEST(ClosedLoop, TheCommittedDoorIsKeptWhileADetourTurnsTheChairAwayFromIt) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 491);
+  EpisodeParams near_only = calibrated();
+  near_only.stack.commit_distance_m = 2.5;
+  const EpisodeResult lost = run_episode(s, chair(), near_only);
+  EXPECT_NE(lost.outcome, Outcome::kSuccess) << s.name << ": " << lost.detail;
+  EXPECT_NE(lost.detail.find("door lost"), std::string::npos) << lost.detail;
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+  EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+}
+
 // hard_00020 and 00032: walls 0.44 and 0.33 m thick, and a leaf leaning over the passage
 // beside where G is. The goal used to come back towards the sill for what stood beside the
 // footprint there, to 0.79 m past it, where the chair's rear was still inside the wall when the
