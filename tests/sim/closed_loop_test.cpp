@@ -219,6 +219,21 @@ TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
   }
 }
 
+// paper scenario `index` of `seed`: stopped_blocked with `without` applied to the stack's
+// parameters, and through, untouched and with clearance, with the defaults.
+template <typename Without>
+void expect_stopped_without_and_through_with(std::uint64_t seed, int index, Without without) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, seed, index);
+  EpisodeParams off = calibrated();
+  without(off);
+  const EpisodeResult stuck = run_episode(s, chair(), off);
+  EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << s.name << ": " << stuck.detail;
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
+  EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+  EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
+}
+
 // paper_00128 and 00531 of seed 3: a leaf hinged at the jamb on the chair's side, swung towards
 // it. The centreline's carrot lies beyond the leaf, and the arcs towards it ran the chair's nose
 // to the leaf's end, where it stopped for good (with the user's back-offs, or without). With
@@ -226,16 +241,8 @@ TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
 // end instead, and the chair goes through.
 TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   for (const int index : {128, 531}) {
-    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, index);
-    ASSERT_EQ(s.door.type, worlds::DoorType::kHinged) << s.name;
-    EpisodeParams straight = calibrated();
-    straight.stack.route.enabled = false;
-    const EpisodeResult stuck = run_episode(s, chair(), straight);
-    EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << s.name << ": " << stuck.detail;
-    const EpisodeResult r = run_episode(s, chair(), calibrated());
-    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
-    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
-    EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
+    ASSERT_EQ(worlds::generate_scenario(worlds::Profile::kPaper, 3, index).door.type, worlds::DoorType::kHinged) << index;
+    expect_stopped_without_and_through_with(3, index, [](EpisodeParams& p) { p.stack.route.enabled = false; });
   }
 }
 
@@ -246,15 +253,7 @@ TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
 // and goes through.
 TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
   for (const int index : {438, 555}) {
-    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, index);
-    EpisodeParams no_braking = calibrated();
-    no_braking.stack.planner.brake_fallback = false;
-    const EpisodeResult stuck = run_episode(s, chair(), no_braking);
-    EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << s.name << ": " << stuck.detail;
-    const EpisodeResult r = run_episode(s, chair(), calibrated());
-    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
-    EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
-    EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
+    expect_stopped_without_and_through_with(3, index, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; });
   }
 }
 
