@@ -52,7 +52,8 @@ struct CopilotConfig {
   double heartbeat_period_s{0.1};
   double frame_max_age_s{0.1};      // a sensor's frame older than the newest by this is not fused
   double commit_distance_m{3.0};    // within this of the door the committed door is kept when the tracker loses it
-                                    // (up close the jambs leave the view; the costmap still guards the path)
+                                    // (up close the jambs leave the view, and a detour may turn them out of it;
+                                    // the costmap still guards the path)
   double goal_tolerance_m{0.05};    // G reached when this close along the normal
   int blocked_cycles{2};            // consecutive planning cycles without a trajectory that mean "blocked"
 };

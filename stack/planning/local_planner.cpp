@@ -52,7 +52,8 @@ namespace {
 // Samples n values evenly over [lo, hi] (one value: the middle).
 double sample(double lo, double hi, int i, int n) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); }
 
-// Moves q along the exact constant-(v, w) arc for dt.
+// Moves q along the constant-(v, w) arc for dt: to its chord's end at the mid heading (the chord
+// taken as long as the arc, v dt).
 void advance(Transform2<frame::Odom, frame::Vehicle>& q, double v, double w, double dt) {
   const double mid = q.yaw_rad + 0.5 * w * dt;
   q.translation_m += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
@@ -101,13 +102,15 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
     return s.distance(p.horizon_s) > to_goal ? s.time_for(to_goal) : p.horizon_s;
   };
   // Fewer footprint checks on short, straight trajectories: every check_spacing_m or check_angle_rad.
-  const auto steps_for = [&](double length, double w, double horizon) {
-    const double n = std::max(length / p.check_spacing_m, std::abs(w) * horizon / p.check_angle_rad);
+  // The steps are even in time, so a braking trajectory's are counted at its starting speed (its
+  // first step is the longest): at most check_spacing_m each.
+  const auto steps_for = [&](const SpeedProfile& s, double w, double horizon) {
+    const double n = std::max(s.v0 * horizon / p.check_spacing_m, std::abs(w) * horizon / p.check_angle_rad);
     return std::clamp(static_cast<int>(std::ceil(n)), 1, max_steps);
   };
   // Moves q from the trajectory's time t0 on by dt (braking: at the profile's mean speed over it).
   const auto move = [](Transform2<frame::Odom, frame::Vehicle>& q, const SpeedProfile& s, double w, double t0, double dt) {
-    advance(q, s.v0 == s.v_end ? s.v0 : (s.distance(t0 + dt) - s.distance(t0)) / dt, w, dt);
+    advance(q, s.v0 == s.v_end || dt <= 0.0 ? s.v0 : (s.distance(t0 + dt) - s.distance(t0)) / dt, w, dt);
   };
 
   // Standing within the margin already: only trajectories that ease out of it (escape_gain_m).
@@ -136,7 +139,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
     ++best.evaluated;
     Transform2<frame::Odom, frame::Vehicle> q = pose;
     const double horizon = horizon_for(s);
-    const int steps = steps_for(s.distance(horizon), w, horizon);
+    const int steps = steps_for(s, w, horizon);
     const double dt = horizon / steps;
     for (int k = 0; k < steps; ++k) {
       move(q, s, w, k * dt, dt);
@@ -167,7 +170,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       }
       // Checked every centimetre of travel and every 0.01 rad of turn: this close to an
       // obstacle, the 5 cm / 0.08 rad spacing of the ordinary checks could step over a cell.
-      const int fine = std::max(1, static_cast<int>(std::ceil(std::max(s.distance(horizon) / 0.01, std::abs(w) * horizon / 0.01))));
+      const int fine = std::max(1, static_cast<int>(std::ceil(std::max(s.v0 * horizon / 0.01, std::abs(w) * horizon / 0.01))));
       Transform2<frame::Odom, frame::Vehicle> f = pose;
       const double fdt = horizon / fine;
       for (int k = 0; k < fine && !discarded; ++k) {
@@ -221,9 +224,11 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       if (std::abs(w) > 1e-6) consider(arc(0.0), w, {0.0, w}, true);
     }
   }
-  // Nothing admissible at speed: the same turns, braking to v_min_mps.
-  const double v_from = std::min(current.v_mps, p.v_max_mps);
-  if (!best.valid && p.brake_fallback && v_lo > p.v_min_mps) {
+  // Nothing admissible at speed: the same turns, braking to v_min_mps from the speed the chair
+  // has (not clamped to v_max_mps: an overshoot brakes from where it is). Not to a standstill
+  // (v_min_mps 0): that trajectory would go on turning on the spot, past spot_turn_gain_rad's rule.
+  const double v_from = current.v_mps;
+  if (!best.valid && p.brake_fallback && p.v_min_mps > 0.0 && v_lo > p.v_min_mps) {
     for (int iw = 0; iw < p.w_samples; ++iw) {
       const double w = sample(w_lo, w_hi, iw, p.w_samples);
       consider(SpeedProfile{v_from, p.v_min_mps, p.acc_mps2}, w, {v_lo, w}, false);

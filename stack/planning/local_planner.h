@@ -4,8 +4,9 @@
 // forward-simulated with the chair's polygon footprint over a horizon and
 // scored C = C_obst + C_goal + C_path (eq. 6); trajectories whose obstacle cost
 // passes C_max (a footprint touching an obstacle) are discarded; the cheapest
-// one is issued. None left: stop. From standstill it may also turn on the spot
-// towards the centreline (spot_turn_gain_rad).
+// one is issued. From standstill it may also turn on the spot towards the
+// centreline (spot_turn_gain_rad); where nothing is admissible at speed, the
+// window's turns are tried again braking (brake_fallback). None left: stop.
 
 #include <vector>
 
@@ -52,9 +53,11 @@ struct LocalPlannerParams {
   // v_min_mps swings the nose into it, the chair turns towards the centreline first. 0: no
   // turns on the spot (the paper's forward-only samples).
   double spot_turn_gain_rad{0.05};
-  // Where no trajectory above is admissible and the chair is faster than v_min_mps, each w of the
-  // window is tried once more with the chair braking at acc_mps2 down to v_min_mps and going on
-  // at that speed for the rest of the horizon (the command issued: the window's lowest speed).
+  // Where no trajectory above is admissible and the window's lowest speed is above v_min_mps
+  // (the chair faster than v_min_mps plus one period's deceleration; v_min_mps > 0), each w of
+  // the window is tried once more with the chair braking at acc_mps2 from its speed down to
+  // v_min_mps and going on at that speed for the rest of the horizon (the command issued: the
+  // window's lowest speed).
   // At speed, beside a leaf's end, every constant arc of the window may run into it while the
   // same turn, slowed, curves clear: the chair slows as it turns instead of stopping. false:
   // stop there, as the paper's planner does.

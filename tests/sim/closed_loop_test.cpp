@@ -11,6 +11,7 @@
 #include <cmath>
 #include <numbers>
 #include <tuple>
+#include <utility>
 
 #include "sim/calibration_rig.h"
 #include "worlds/generator.h"
@@ -246,14 +247,14 @@ TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   }
 }
 
-// paper_00438 and 00555 of seed 3: at 0.3-0.4 m/s, the chair's side a few centimetres from a
-// leaf's end (00438, going round it) or from a jamb (00555, turning into a 0.89 m frame), every
-// arc of the dynamic window held for the horizon ran into it: no trajectory, a stop, and from
-// standstill no arc either. Braking as it turns (brake_fallback), the chair curves clear of it
-// and goes through.
+// paper_00438 of seed 3 and 00860 of seed 1: at 0.3-0.4 m/s, the chair's side a few
+// centimetres from a leaf's end (00438, going round it) or from a jamb (00860, turning into a
+// 0.83 m frame), every arc of the dynamic window held for the horizon ran into it: no
+// trajectory, a stop, and from standstill no arc either. Braking as it turns (brake_fallback),
+// the chair curves clear of it and goes through.
 TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
-  for (const int index : {438, 555}) {
-    expect_stopped_without_and_through_with(3, index, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; });
+  for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{3, 438}, std::pair<std::uint64_t, int>{1, 860}}) {
+    expect_stopped_without_and_through_with(seed, index, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; });
   }
 }
 
@@ -272,6 +273,7 @@ TEST(ClosedLoop, TheCommittedDoorIsKeptWhileADetourTurnsTheChairAwayFromIt) {
   const EpisodeResult r = run_episode(s, chair(), calibrated());
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
   EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
+  EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
 }
 
 // hard_00020 and 00032: walls 0.44 and 0.33 m thick, and a leaf leaning over the passage

@@ -29,6 +29,7 @@ struct Outcome {
   int spot_turns{0};
   int braking{0};       // cycles that issued a braking trajectory's command
   double min_v_mps{1e9};
+  Pose end;             // where the chair was when the loop ended
 };
 
 // Closed loop on a kinematic unicycle: the planner's command applied for one period, again and again.
@@ -41,6 +42,7 @@ Outcome drive(const Pose& start, const RollingCostmap& map, const Wall& wall, co
   Outcome o;
   for (int k = 0; k < 600; ++k) {
     const DoorPath path = make_door_path({0.0, 0.0}, 0.0, 0.82, q.translation_m, pp);
+    o.end = q;
     if (path.remaining_m(q.translation_m) <= 0.05) {
       o.reached = true;
       o.time_s = 0.1 * k;
@@ -277,6 +279,11 @@ TEST(LocalPlanner, BrakingCycleAfterCycleStopsShortOfTheWall) {
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.braking, 0);
   EXPECT_NEAR(o.min_v_mps, LocalPlannerParams{}.v_min_mps, 1e-9);
+  // Stopped with the front (x + 0.495) more than the margin short of the wall at x = 0, the
+  // cells' quantisation allowed for (half a cell).
+  const double gap = -(o.end.x() + 0.495);
+  EXPECT_GT(gap, map.params().margin_m - 0.5 * map.params().resolution_m) << gap;
+  EXPECT_LT(gap, 0.5) << gap;  // and it did move on towards it
 }
 
 }  // namespace
