@@ -38,6 +38,14 @@ ObstacleScan doorway_scan() {
   return s;
 }
 
+// The costmap after five such scans, as the planning benchmarks start from.
+RollingCostmap doorway_map() {
+  RollingCostmap map({}, chair().footprint);
+  const ObstacleScan scan = doorway_scan();
+  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  return map;
+}
+
 void BM_CostmapUpdate(benchmark::State& state) {
   RollingCostmap map({}, chair().footprint);
   const ObstacleScan scan = doorway_scan();
@@ -64,9 +72,7 @@ void BM_CostmapDistanceField(benchmark::State& state) {
 BENCHMARK(BM_CostmapDistanceField)->Unit(benchmark::kMillisecond);
 
 void BM_LocalPlan(benchmark::State& state) {
-  RollingCostmap map({}, chair().footprint);
-  const ObstacleScan scan = doorway_scan();
-  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  const RollingCostmap map = doorway_map();
   const LocalPlanner planner;
   const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
   int trajectories = 0;
@@ -82,9 +88,7 @@ BENCHMARK(BM_LocalPlan)->Unit(benchmark::kMillisecond);
 // A braking cycle (brake_fallback): at 0.4 m/s towards the wall beside the opening, every arc of
 // the window runs into it, and the window's turns are tried again braking to v_min_mps.
 void BM_LocalPlanBraking(benchmark::State& state) {
-  RollingCostmap map({}, chair().footprint);
-  const ObstacleScan scan = doorway_scan();
-  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  const RollingCostmap map = doorway_map();
   const LocalPlanner planner;
   const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {1.0, 1.0}, {});
   const Pose pose(1.0, 1.0, 0.0);
@@ -119,9 +123,7 @@ BENCHMARK(BM_CostmapUpdatePlusPlan)->Unit(benchmark::kMillisecond);
 // the chair to G on the 8 m grid), its carrot, and the planning cycle steered by it. Compare with
 // BM_LocalPlan.
 void BM_RouteGuidePlusPlan(benchmark::State& state) {
-  RollingCostmap map({}, chair().footprint);
-  const ObstacleScan scan = doorway_scan();
-  for (int i = 0; i < 5; ++i) map.update(scan, Pose{});
+  const RollingCostmap map = doorway_map();
   const LocalPlanner planner;
   const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {0.0, 0.0}, {});
   RouteGuide guide;

@@ -227,11 +227,11 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   // Nothing admissible at speed: the same turns, braking to v_min_mps from the speed the chair
   // has (not clamped to v_max_mps: an overshoot brakes from where it is). Not to a standstill
   // (v_min_mps 0): that trajectory would go on turning on the spot, past spot_turn_gain_rad's rule.
-  const double v_from = current.v_mps;
   if (!best.valid && p.brake_fallback && p.v_min_mps > 0.0 && v_lo > p.v_min_mps) {
+    const SpeedProfile braking{current.v_mps, p.v_min_mps, p.acc_mps2};
     for (int iw = 0; iw < p.w_samples; ++iw) {
       const double w = sample(w_lo, w_hi, iw, p.w_samples);
-      consider(SpeedProfile{v_from, p.v_min_mps, p.acc_mps2}, w, {v_lo, w}, false);
+      consider(braking, w, {v_lo, w}, false);
     }
     best.braking = best.valid;
   }
