@@ -27,6 +27,7 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("unseen_edge_margin_m", p.unseen_edge_margin_m);
   r.field("unseen_edge_columns", p.unseen_edge_columns);
   r.field("unseen_edge_step_m", p.unseen_edge_step_m);
+  r.field("view_edge_inside_m", p.view_edge_inside_m);
   r.field("low_jamb_skip_columns", p.low_jamb_skip_columns);
   r.field("low_jamb_columns", p.low_jamb_columns);
   r.field("low_jamb_depth_m", p.low_jamb_depth_m);
@@ -36,6 +37,7 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("wall_end_columns", p.wall_end_columns);
   r.field("wall_end_rows", p.wall_end_rows);
   r.field("wall_end_past_m", p.wall_end_past_m);
+  r.ensure(p.view_edge_inside_m >= 0.0 && p.view_edge_inside_m <= 0.5, "view_edge_inside_m", "must be in [0, 0.5] (0: no view-edge test)");
   r.ensure(p.wall_end_columns >= 0, "wall_end_columns", "must be >= 0 (0: no wall-end test)");
   r.ensure(p.wall_end_rows >= 1, "wall_end_rows", "must be >= 1");
   r.ensure(p.low_jamb_columns >= 0, "low_jamb_columns", "must be >= 0 (0: no low-jamb test)");
@@ -153,6 +155,40 @@ bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationP
          (at_min_range(g.right_m, g.right_column) && nothing_past(g.right_column - k, g.right_column, g.right_m.x()));
 }
 
+// Close to the chair a band between the two sensors' views sees nothing, and a wall seen by one
+// sensor starts in I_D at the edge of its view, with no edge of the world there: the wall may run
+// on into the band, and the opening measures too wide (by up to 0.35 m at 1-1.5 m) or an
+// impassable gap passes. A jamb is such a view edge where the opening just inside it is in no
+// sensor's view at any height, while the wall just outside it is.
+bool view_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p) {
+  if (p.view_edge_inside_m <= 0.0 || d.sensor_mounts.empty()) return false;
+  std::vector<Transform3<frame::Sensor, frame::Vehicle>> T_sensor_vehicle;
+  for (const SensorMount& m : d.sensor_mounts) T_sensor_vehicle.push_back(m.T_vehicle_sensor.inverse());
+  // How many of the heights 0.3, 0.4 ... 1.5 m above the floor at F ground point xy some sensor sees.
+  const auto heights_seen = [&](const Eigen::Vector2d& xy_F) {
+    int n = 0;
+    for (int i = 0; i <= 12; ++i) {
+      const Eigen::Vector3d p_vehicle(xy_F.x() + d.origin_vehicle_m.x(), xy_F.y() + d.origin_vehicle_m.y(), 0.3 + 0.1 * i);
+      for (std::size_t k = 0; k < T_sensor_vehicle.size(); ++k) {
+        const Eigen::Vector3d q = T_sensor_vehicle[k] * p_vehicle;
+        const DepthIntrinsics& in = d.sensor_mounts[k].intrinsics;
+        if (q.z() > in.min_range_m && in.project(q)) {
+          ++n;
+          break;
+        }
+      }
+    }
+    return n;
+  };
+  const Eigen::Vector2d across = g.right_m - g.left_m;
+  if (across.norm() < 1e-6) return false;
+  const Eigen::Vector2d step = p.view_edge_inside_m * across.normalized();  // left jamb towards the right
+  const auto at_edge = [&](const Eigen::Vector2d& jamb, const Eigen::Vector2d& inward) {
+    return heights_seen(jamb + inward) == 0 && heights_seen(jamb - inward) > 0;
+  };
+  return at_edge(g.left_m, step) || at_edge(g.right_m, -step);
+}
+
 // Furniture is not a doorway: a wall's edge rises past the top of the view, so above a jamb's
 // highest pixel nothing is seen behind it. A chair's back or a file cabinet standing in front of a
 // wall ends at its top, and the wall shows above it, farther. Low where most of the columns just
@@ -223,6 +259,8 @@ DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorV
     c.rejection = DoorRejection::kUnseenEdge;
   } else if (low_jamb(g, d, p, floor_z_F)) {
     c.rejection = DoorRejection::kLowJamb;
+  } else if (view_edge(g, d, p)) {
+    c.rejection = DoorRejection::kViewEdge;
   } else {
     // Ray trace through the opening: every column between the jambs must see
     // nothing standing closer than one chair length past the sill line.

@@ -39,6 +39,15 @@ struct DoorValidationParams {
   double unseen_edge_margin_m{0.08};
   int unseen_edge_columns{3};
   double unseen_edge_step_m{0.05};
+  // The two sensors' views meet some way ahead of the chair. A jamb is where a sensor's view
+  // begins, not an edge, where the point view_edge_inside_m inside the opening from it (along the
+  // door line) is in no sensor's view at any height (0.3 ... 1.5 m) and the point as far outside
+  // it, on the wall, is: the wall may run on unseen. 0: no test.
+  double view_edge_inside_m{0.05};
+  // A jamb with nothing at all returned, in any row, in the view_edge_columns just inside it is
+  // where a sensor's view begins (the band between the two sensors' views close to the chair),
+  // not an edge: through a real opening the floor shows, before the sill or past it.
+  int view_edge_columns{3};
   // A jamb is a wall's edge, taller than the view; furniture in front of a wall (a chair, a file
   // cabinet) ends at its top, and the wall behind shows above it. A jamb is low where, in most of
   // the low_jamb_columns beside the opening, the highest pixel within low_jamb_depth_m of the jamb's
@@ -77,7 +86,8 @@ struct DoorDetection {
 // Why a gap was not a door, for diagnostics and tests.
 // kUnseenEdge: a jamb where a surface came under a sensor's minimum range, not an edge.
 // kLowJamb: a jamb that ends below the view with a wall seen behind above it (furniture).
-enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge, kLowJamb };
+// kViewEdge: a jamb where a sensor's view begins, with nothing seen inside it.
+enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge, kLowJamb, kViewEdge };
 
 struct DoorCandidate {
   DoorDetection door;

@@ -40,6 +40,7 @@ struct FusedDepth {
   std::vector<Eigen::Vector3d> sensor_origins_vehicle_m;  // each sensor's optical centre, vehicle frame
   std::vector<Eigen::Vector3d> sensor_axes_vehicle;       // each sensor's optical axis, vehicle frame
   std::vector<double> sensor_min_range_m;                 // each sensor's nearest return, along that axis
+  std::vector<SensorMount> sensor_mounts;                 // each sensor's pose and intrinsics: what it can see
 
   float at(int u, int v) const { return x_m[static_cast<std::size_t>(v * width + u)]; }
   // The lateral (y) and vertical (z) F coordinates of pixel (u, v) at forward distance x.

@@ -43,7 +43,8 @@ std::string why(const Seen& seen) {
   return out;
 }
 
-Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::uint64_t frame = 0) {
+Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::uint64_t frame = 0,
+          const DoorValidationParams& vp = {}) {
   const Transform3<frame::World, frame::Vehicle> T = testing::start_pose(s);
   const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, frame);
   std::vector<const DepthImage*> ptrs;
@@ -54,7 +55,7 @@ Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::u
   const double floor_z = -seen.fused.origin_vehicle_m.z();
   const HistogramParams hp;
   occupancy_histogram(seen.fused, hp, floor_z, seen.columns);
-  seen.candidates = validate_doors(find_gaps(seen.columns, hp), seen.fused, DoorValidationParams{}, floor_z);
+  seen.candidates = validate_doors(find_gaps(seen.columns, hp), seen.fused, vp, floor_z);
   seen.door = nearest_door(seen.candidates);
   seen.T_world_vehicle = T.planar();
   return seen;
@@ -247,6 +248,27 @@ TEST(DoorDetection, ACabinetGapWhoseFaceEndsBesideAJambIsNoDoor) {
   cabinets.chair = {0.45 * -2.048, 0.45 * 0.997, 0.45 * -12.1};
   const Seen gap = look(cabinets, "carmine-1.09", 2);
   EXPECT_FALSE(gap.door.has_value()) << why(gap);
+}
+
+TEST(DoorDetection, AWallThatStartsAtTheEdgeOfASensorsViewIsNoJamb) {
+  // negatives_00231 of seed 21 at its 0.45 approach pose, 0.85 m out: a 0.81 m doorway (0.77 m
+  // clear) whose right jamb lies in the band between the two sensors' views. The wall beside it
+  // starts in I_D where the right sensor's view begins, 0.24 m to the right of the jamb, and the
+  // gap measured 1.01 m: offered. The opening just inside that "jamb" is in neither sensor's view.
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kNegatives, 21, 231);
+  ASSERT_EQ(s.layout, worlds::Layout::kDoorway);
+  ASSERT_LT(s.clear_width_m(), 0.8);
+  s.chair = {0.45 * s.chair.x_m, 0.45 * s.chair.y_m, 0.45 * s.chair.yaw_deg};
+  DoorValidationParams off;
+  off.view_edge_inside_m = 0.0;
+  const Seen without = look(s, "carmine-1.09", 2, off);
+  ASSERT_TRUE(without.door.has_value()) << "the case no longer arises:" << why(without);
+  EXPECT_GT(without.door->width_m, 0.95);
+  const Seen seen = look(s, "carmine-1.09", 2);
+  EXPECT_FALSE(seen.door.has_value()) << why(seen);
+  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(),
+                          [](const DoorCandidate& c) { return c.rejection == DoorRejection::kViewEdge; }))
+      << why(seen);
 }
 
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
