@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -24,6 +25,7 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("min_edge_height_m", p.min_edge_height_m);
   r.field("weak_edge_fraction", p.weak_edge_fraction);
   r.field("jump_m", p.jump_m);
+  r.field("surface_closes", p.surface_closes);
   r.field("jamb_columns", p.jamb_columns);
   r.field("wall_run_m", p.wall_run_m);
   r.field("passage_from_m", p.passage_from_m);
@@ -292,8 +294,41 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
   out_.confirmed_jambs.clear();
   // A jamb pair of an ADA door at up to 45 deg lies within this depth of each other.
   constexpr double kMaxJambDepthDifference_m = 1.3;
+  const auto add_gap = [&](const Jamb& l, const Jamb& r) {
+    DoorwayGap g;
+    g.left_column = l.column;
+    g.right_column = r.column;
+    g.left_m = l.xy;
+    g.right_m = r.xy;
+    refine_to_door_line(g, cols, p.door_line);
+    g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m, &g.left_wall_end);
+    g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m, &g.right_wall_end);
+    narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, p.front_from_m);
+    out_.gaps.push_back(g);
+    out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));
+  };
+  // The other side of an opening whose edge the gradient missed: a leaf swung towards the chair and
+  // seen at a grazing angle returns one pixel in a few, and its ragged edge sums to too little in any
+  // one column. There the opening ends at the first column past the open ones that holds a surface
+  // within reach of the jamb's depth, as in the histogram detector.
+  const auto surface_jamb = [&](const Jamb& from, int step) -> std::optional<Jamb> {
+    const double behind = from.xy.x() + p.jump_m;
+    int u = from.column + step;
+    while (u >= 0 && u < W) {
+      const ColumnBoundary& c = cols[static_cast<std::size_t>(u)];
+      if (c.valid && c.x_m <= behind) break;
+      u += step;
+    }
+    if (u < 0 || u >= W || std::abs(u - from.column) < 2) return std::nullopt;
+    const ColumnBoundary& c = cols[static_cast<std::size_t>(u)];
+    if (std::abs(c.x_m - from.xy.x()) > kMaxJambDepthDifference_m) return std::nullopt;
+    return Jamb{u, u - 0.5 * step, Eigen::Vector2d(c.x_m, c.y_m), false};
+  };
+  std::vector<bool> right_used(rights.size(), false);
   for (const Jamb& l : lefts) {
-    for (const Jamb& r : rights) {
+    bool closed = false;
+    for (std::size_t k = 0; k < rights.size(); ++k) {
+      const Jamb& r = rights[k];
       if (r.column <= l.column + 1) continue;
       if (std::abs(r.xy.x() - l.xy.x()) > kMaxJambDepthDifference_m) continue;
       // Between them most columns see past both jambs (or nothing at all).
@@ -305,19 +340,18 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
         open += (!c.valid || c.x_m > behind) ? 1 : 0;
       }
       if (open * 2 < total) break;  // something stands between: not this pair, nor any farther right jamb
-      DoorwayGap g;
-      g.left_column = l.column;
-      g.right_column = r.column;
-      g.left_m = l.xy;
-      g.right_m = r.xy;
-      refine_to_door_line(g, cols, p.door_line);
-      g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m, &g.left_wall_end);
-      g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m, &g.right_wall_end);
-      narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, p.front_from_m);
-      out_.gaps.push_back(g);
-      out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));
+      add_gap(l, r);
+      right_used[k] = true;
+      closed = true;
       break;  // the first right jamb closes the opening
     }
+    if (closed || !p.surface_closes) continue;
+    if (const auto r = surface_jamb(l, +1)) add_gap(l, *r);
+  }
+  if (!p.surface_closes) return;
+  for (std::size_t k = 0; k < rights.size(); ++k) {
+    if (right_used[k]) continue;
+    if (const auto l = surface_jamb(rights[k], -1)) add_gap(*l, rights[k]);
   }
 }
 

@@ -30,7 +30,7 @@ struct Seen {
   Transform2<frame::World, frame::Vehicle> T_world_vehicle;
 };
 
-Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09") {
+Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", const FeatureParams& params = {}) {
   const Transform3<frame::World, frame::Vehicle> T = testing::start_pose(s);
   const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, 0);
   std::vector<const DepthImage*> ptrs;
@@ -39,7 +39,7 @@ Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09") {
   WarpFuse fuse(chair().sensors);
   fuse.fuse(ptrs, seen.fused);
   const double floor_z = -seen.fused.origin_vehicle_m.z();
-  FeatureDetector detector;
+  FeatureDetector detector(params);
   seen.features = detector.detect(seen.fused, floor_z);
   seen.candidates = validate_doors(seen.features.gaps, seen.fused, DoorValidationParams{}, floor_z);
   seen.door = nearest_door(seen.candidates);
@@ -98,6 +98,29 @@ TEST(FeatureDetector, FlyingPixelsAtAJambAreNoOtherJamb) {
   EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05);
 }
 
+TEST(FeatureDetector, ALeafSwungInAlongAJambLeavesTheOpeningToEndAtItsSurface) {
+  // paper_00858 of seed 21 (1.9 m out, 8 deg off) and paper_00010 of seed 13 (2.5 m out, 13 deg
+  // off), from their start poses: a leaf swung into the room at 91 deg along the left jamb. From
+  // in front, the wall beside the jamb runs on into the leaf's face, receding from it with no depth
+  // step, so eq. (4) sees no left edge: "no opening". The right jamb's opening now ends at the
+  // first surface within reach of its depth, the leaf, and the door line places the jamb.
+  for (const auto& [seed, index] : {std::pair{21, 858}, std::pair{13, 10}}) {
+    const worlds::Scenario s =
+        worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index));
+    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
+    FeatureParams edges_only;
+    edges_only.surface_closes = false;
+    EXPECT_FALSE(look(s, "carmine-1.09", edges_only).door.has_value()) << label << ": the case no longer arises";
+    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+    const Seen seen = look(s);
+    ASSERT_TRUE(seen.door.has_value()) << label << ": " << seen.features.gaps.size() << " gaps";
+    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03) << label;
+    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
+    EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
+  }
+}
+
 TEST(FeatureDetector, HarrisCornersOfTheGroundHistogramLieAtTheJambs) {
   const Seen seen = look(doorway(0.90, -2.0, 0.0, 0.0), "ideal");
   // The wall's two ends at the opening, in F: x = 2 m less F's offset ahead of the chair, y = +-0.45 m.
@@ -135,11 +158,12 @@ TEST(FeatureDetector, APlainWallHasNoPassableOpening) {
 
 TEST(FeatureDetector, ParamsLoadStrictly) {
   FeatureParams p;
-  ParamReader ok = ParamReader::from_string("min_edge_height_m: 0.6\ncell_m: 0.04\n", "features.yaml");
+  ParamReader ok = ParamReader::from_string("min_edge_height_m: 0.6\ncell_m: 0.04\nsurface_closes: false\n", "features.yaml");
   load(ok, p);
   ok.finish();
   EXPECT_DOUBLE_EQ(p.min_edge_height_m, 0.6);
   EXPECT_DOUBLE_EQ(p.cell_m, 0.04);
+  EXPECT_FALSE(p.surface_closes);
   ParamReader bad = ParamReader::from_string("harris_aperture: 4\n", "features.yaml");
   EXPECT_THROW(load(bad, p), ParamError);
 }
