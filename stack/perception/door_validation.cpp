@@ -161,22 +161,13 @@ bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationP
 // impassable gap passes. A jamb is such a view edge where the opening just inside it is in no
 // sensor's view at any height, while the wall just outside it is.
 bool view_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p) {
-  if (p.view_edge_inside_m <= 0.0 || d.sensor_mounts.empty()) return false;
-  std::vector<Transform3<frame::Sensor, frame::Vehicle>> T_sensor_vehicle;
-  for (const SensorMount& m : d.sensor_mounts) T_sensor_vehicle.push_back(m.T_vehicle_sensor.inverse());
+  if (p.view_edge_inside_m <= 0.0 || d.sensor_views.empty()) return false;
   // How many of the heights 0.3, 0.4 ... 1.5 m above the floor at F ground point xy some sensor sees.
   const auto heights_seen = [&](const Eigen::Vector2d& xy_F) {
     int n = 0;
     for (int i = 0; i <= 12; ++i) {
       const Eigen::Vector3d p_vehicle(xy_F.x() + d.origin_vehicle_m.x(), xy_F.y() + d.origin_vehicle_m.y(), 0.3 + 0.1 * i);
-      for (std::size_t k = 0; k < T_sensor_vehicle.size(); ++k) {
-        const Eigen::Vector3d q = T_sensor_vehicle[k] * p_vehicle;
-        const DepthIntrinsics& in = d.sensor_mounts[k].intrinsics;
-        if (q.z() > in.min_range_m && in.project(q)) {
-          ++n;
-          break;
-        }
-      }
+      n += std::any_of(d.sensor_views.begin(), d.sensor_views.end(), [&](const SensorView& v) { return v.sees(p_vehicle); }) ? 1 : 0;
     }
     return n;
   };

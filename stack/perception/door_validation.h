@@ -44,10 +44,6 @@ struct DoorValidationParams {
   // door line) is in no sensor's view at any height (0.3 ... 1.5 m) and the point as far outside
   // it, on the wall, is: the wall may run on unseen. 0: no test.
   double view_edge_inside_m{0.05};
-  // A jamb with nothing at all returned, in any row, in the view_edge_columns just inside it is
-  // where a sensor's view begins (the band between the two sensors' views close to the chair),
-  // not an edge: through a real opening the floor shows, before the sill or past it.
-  int view_edge_columns{3};
   // A jamb is a wall's edge, taller than the view; furniture in front of a wall (a chair, a file
   // cabinet) ends at its top, and the wall behind shows above it. A jamb is low where, in most of
   // the low_jamb_columns beside the opening, the highest pixel within low_jamb_depth_m of the jamb's

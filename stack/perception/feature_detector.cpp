@@ -304,13 +304,20 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
     g.left_wall_dir = wall_direction(cols, g.left_column, -1, g.left_m, p.wall_run_m, &g.left_wall_end);
     g.right_wall_dir = wall_direction(cols, g.right_column, +1, g.right_m, p.wall_run_m, &g.right_wall_end);
     narrow_to_clear_opening(g, cols, p.passage_from_m, p.passage_depth_m, p.front_from_m);
+    // A surface jamb beside a jamb already used (flying pixels make a second edge) settles on its gap.
+    const bool repeated = std::any_of(out_.gaps.begin(), out_.gaps.end(), [&](const DoorwayGap& o) {
+      return o.left_column == g.left_column && o.right_column == g.right_column;
+    });
+    if (repeated) return;
     out_.gaps.push_back(g);
     out_.confirmed_jambs.push_back((l.confirmed ? 1 : 0) + (r.confirmed ? 1 : 0));
   };
-  // The other side of an opening whose edge the gradient missed: a leaf swung towards the chair and
-  // seen at a grazing angle returns one pixel in a few, and its ragged edge sums to too little in any
+  // The other side of an opening whose edge the gradient missed: a leaf swung in along a jamb
+  // continues the wall's face, receding with no depth step, and a leaf swung towards the chair and
+  // seen at a grazing angle returns one pixel in a few, its ragged edge summing to too little in any
   // one column. There the opening ends at the first column past the open ones that holds a surface
-  // within reach of the jamb's depth, as in the histogram detector.
+  // no more than jump_m behind the jamb and no nearer than a jamb pair may differ (a leaf swung
+  // towards the chair stands in front of the door line); VALIDATE-DOORS judges the pair.
   const auto surface_jamb = [&](const Jamb& from, int step) -> std::optional<Jamb> {
     const double behind = from.xy.x() + p.jump_m;
     int u = from.column + step;
@@ -321,7 +328,7 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
     }
     if (u < 0 || u >= W || std::abs(u - from.column) < 2) return std::nullopt;
     const ColumnBoundary& c = cols[static_cast<std::size_t>(u)];
-    if (std::abs(c.x_m - from.xy.x()) > kMaxJambDepthDifference_m) return std::nullopt;
+    if (from.xy.x() - c.x_m > kMaxJambDepthDifference_m) return std::nullopt;
     return Jamb{u, u - 0.5 * step, Eigen::Vector2d(c.x_m, c.y_m), false};
   };
   std::vector<bool> right_used(rights.size(), false);

@@ -46,7 +46,12 @@ WarpFuse::WarpFuse(const std::vector<SensorMount>& sensors, const FusedImagePara
     f.sensor_axes_vehicle.push_back(s.T_vehicle_sensor.rotation().col(2));
     f.sensor_min_range_m.push_back(s.intrinsics.min_range_m);
   }
-  f.sensor_mounts = sensors;
+  for (const auto& s : sensors) {
+    SensorView view{s.T_vehicle_sensor.inverse(), s.intrinsics};
+    view.pinhole.model.clear();
+    view.pinhole.serial.clear();
+    f.sensor_views.push_back(view);
+  }
 
   for (const auto& s : sensors) {
     SensorRays r;

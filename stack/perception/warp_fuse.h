@@ -30,6 +30,18 @@ struct FusedImageParams {
 void load(ParamReader& r, FusedImageParams& p);
 
 // I_D: forward distance along F's x (m) per pixel, 0 where nothing was seen.
+// Whether a sensor sees a point: its pose and pinhole (model and serial left empty, so that copying
+// a FusedDepth allocates nothing for it).
+struct SensorView {
+  Transform3<frame::Sensor, frame::Vehicle> T_sensor_vehicle;
+  DepthIntrinsics pinhole;
+  // In the image and beyond the minimum range (along the optical axis).
+  bool sees(const Eigen::Vector3d& p_vehicle_m) const {
+    const Eigen::Vector3d q = T_sensor_vehicle * p_vehicle_m;
+    return q.z() > pinhole.min_range_m && pinhole.project(q).has_value();
+  }
+};
+
 struct FusedDepth {
   int width{0};
   int height{0};
@@ -40,7 +52,7 @@ struct FusedDepth {
   std::vector<Eigen::Vector3d> sensor_origins_vehicle_m;  // each sensor's optical centre, vehicle frame
   std::vector<Eigen::Vector3d> sensor_axes_vehicle;       // each sensor's optical axis, vehicle frame
   std::vector<double> sensor_min_range_m;                 // each sensor's nearest return, along that axis
-  std::vector<SensorMount> sensor_mounts;                 // each sensor's pose and intrinsics: what it can see
+  std::vector<SensorView> sensor_views;                   // what each sensor can see
 
   float at(int u, int v) const { return x_m[static_cast<std::size_t>(v * width + u)]; }
   // The lateral (y) and vertical (z) F coordinates of pixel (u, v) at forward distance x.

@@ -23,6 +23,23 @@ inline Transform3<frame::World, frame::Vehicle> start_pose(const worlds::Scenari
   return {rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0), Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0)};
 }
 
+// The scenario mirrored left for right about the door's axis (world y = 0): the chair, the clutter,
+// the pedestrians' paths, the obstruction beyond and the hinge. The chair and its sensors are
+// symmetric, so what one jamb saw the other sees.
+inline worlds::Scenario mirrored(worlds::Scenario s) {
+  s.chair.y_m = -s.chair.y_m;
+  s.chair.yaw_deg = -s.chair.yaw_deg;
+  s.door.hinge = s.door.hinge == worlds::HingeSide::kLeft ? worlds::HingeSide::kRight : worlds::HingeSide::kLeft;
+  s.beyond.obstruction_xy_m.y() = -s.beyond.obstruction_xy_m.y();
+  for (auto& c : s.clutter) {
+    c.pose.y() = -c.pose.y();
+    c.pose.z() = -c.pose.z();
+  }
+  for (auto& p : s.pedestrians)
+    for (auto& w : p.path_m) w.y() = -w.y();
+  return s;
+}
+
 // One frame per chair sensor (URDF order) of scenario s from chair pose T.
 inline std::vector<DepthImage> render_sensors(const worlds::Scenario& s, const Transform3<frame::World, frame::Vehicle>& T,
                                               const char* preset = "carmine-1.09", std::uint64_t frame = 0) {

@@ -255,20 +255,24 @@ TEST(DoorDetection, AWallThatStartsAtTheEdgeOfASensorsViewIsNoJamb) {
   // clear) whose right jamb lies in the band between the two sensors' views. The wall beside it
   // starts in I_D where the right sensor's view begins, 0.24 m to the right of the jamb, and the
   // gap measured 1.01 m: offered. The opening just inside that "jamb" is in neither sensor's view.
+  // Mirrored, the left jamb is the one in the band.
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kNegatives, 21, 231);
   ASSERT_EQ(s.layout, worlds::Layout::kDoorway);
   ASSERT_LT(s.clear_width_m(), 0.8);
   s.chair = {0.45 * s.chair.x_m, 0.45 * s.chair.y_m, 0.45 * s.chair.yaw_deg};
   DoorValidationParams off;
   off.view_edge_inside_m = 0.0;
-  const Seen without = look(s, "carmine-1.09", 2, off);
-  ASSERT_TRUE(without.door.has_value()) << "the case no longer arises:" << why(without);
-  EXPECT_GT(without.door->width_m, 0.95);
-  const Seen seen = look(s, "carmine-1.09", 2);
-  EXPECT_FALSE(seen.door.has_value()) << why(seen);
-  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(),
-                          [](const DoorCandidate& c) { return c.rejection == DoorRejection::kViewEdge; }))
-      << why(seen);
+  for (const auto& [scene, label] : {std::pair{s, "as generated"}, std::pair{testing::mirrored(s), "mirrored"}}) {
+    const Seen without = look(scene, "carmine-1.09", 2, off);
+    ASSERT_TRUE(without.door.has_value()) << label << ": the case no longer arises:" << why(without);
+    EXPECT_GT(without.door->width_m, 0.95) << label;
+    const Seen seen = look(scene, "carmine-1.09", 2);
+    EXPECT_FALSE(seen.door.has_value()) << label << ":" << why(seen);
+    // The gap refused for the view's edge is the one offered without the rule.
+    EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(), [&](const DoorCandidate& c) {
+      return c.rejection == DoorRejection::kViewEdge && std::abs(c.door.width_m - without.door->width_m) < 0.02;
+    })) << label << ":" << why(seen);
+  }
 }
 
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {

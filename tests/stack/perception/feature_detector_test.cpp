@@ -104,10 +104,12 @@ TEST(FeatureDetector, ALeafSwungInAlongAJambLeavesTheOpeningToEndAtItsSurface) {
   // in front, the wall beside the jamb runs on into the leaf's face, receding from it with no depth
   // step, so eq. (4) sees no left edge: "no opening". The right jamb's opening now ends at the
   // first surface within reach of its depth, the leaf, and the door line places the jamb.
-  for (const auto& [seed, index] : {std::pair{21, 858}, std::pair{13, 10}}) {
-    const worlds::Scenario s =
+  // Mirrored (the leaf along the right jamb), the left jamb's opening ends there.
+  for (const auto& [seed, index, mirror] : {std::tuple{21, 858, false}, std::tuple{13, 10, false}, std::tuple{21, 858, true}}) {
+    const worlds::Scenario generated =
         worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index));
-    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
+    const worlds::Scenario s = mirror ? testing::mirrored(generated) : generated;
+    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed) + (mirror ? ", mirrored" : "");
     FeatureParams edges_only;
     edges_only.surface_closes = false;
     EXPECT_FALSE(look(s, "carmine-1.09", edges_only).door.has_value()) << label << ": the case no longer arises";
