@@ -331,7 +331,7 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
     if (from.xy.x() - c.x_m > kMaxJambDepthDifference_m) return std::nullopt;
     return Jamb{u, u - 0.5 * step, Eigen::Vector2d(c.x_m, c.y_m), false};
   };
-  std::vector<bool> right_used(rights.size(), false);
+  right_used_.assign(rights.size(), false);
   for (const Jamb& l : lefts) {
     bool closed = false;
     for (std::size_t k = 0; k < rights.size(); ++k) {
@@ -348,7 +348,7 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       }
       if (open * 2 < total) break;  // something stands between: not this pair, nor any farther right jamb
       add_gap(l, r);
-      right_used[k] = true;
+      right_used_[k] = true;
       closed = true;
       break;  // the first right jamb closes the opening
     }
@@ -357,7 +357,7 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
   }
   if (!p.surface_closes) return;
   for (std::size_t k = 0; k < rights.size(); ++k) {
-    if (right_used[k]) continue;
+    if (right_used_[k]) continue;
     if (const auto l = surface_jamb(rights[k], -1)) add_gap(*l, rights[k]);
   }
 }

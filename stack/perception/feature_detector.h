@@ -96,6 +96,7 @@ class FeatureDetector {
   std::vector<float> scratch_;
   std::vector<float> grid_;      // H(x, y), row-major: rows along x, columns along y
   std::vector<float> response_;  // cornerHarris of it
+  std::vector<bool> right_used_;  // per right jamb of a frame: a gap closed on it
 };
 
 }  // namespace copilot

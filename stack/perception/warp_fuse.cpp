@@ -45,8 +45,6 @@ WarpFuse::WarpFuse(const std::vector<SensorMount>& sensors, const FusedImagePara
     f.sensor_origins_vehicle_m.push_back(s.T_vehicle_sensor.translation());
     f.sensor_axes_vehicle.push_back(s.T_vehicle_sensor.rotation().col(2));
     f.sensor_min_range_m.push_back(s.intrinsics.min_range_m);
-  }
-  for (const auto& s : sensors) {
     SensorView view{s.T_vehicle_sensor.inverse(), s.intrinsics};
     view.pinhole.model.clear();
     view.pinhole.serial.clear();

@@ -29,7 +29,6 @@ struct FusedImageParams {
 };
 void load(ParamReader& r, FusedImageParams& p);
 
-// I_D: forward distance along F's x (m) per pixel, 0 where nothing was seen.
 // Whether a sensor sees a point: its pose and pinhole (model and serial left empty, so that copying
 // a FusedDepth allocates nothing for it).
 struct SensorView {
@@ -42,6 +41,7 @@ struct SensorView {
   }
 };
 
+// I_D: forward distance along F's x (m) per pixel, 0 where nothing was seen.
 struct FusedDepth {
   int width{0};
   int height{0};
