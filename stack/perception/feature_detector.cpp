@@ -22,6 +22,7 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("depth_tolerance_m", p.depth_tolerance_m);
   r.field("depth_tolerance_k", p.depth_tolerance_k);
   r.field("min_surface_height_m", p.min_surface_height_m);
+  r.field("min_visible_fraction", p.min_visible_fraction);
   r.field("min_edge_height_m", p.min_edge_height_m);
   r.field("weak_edge_fraction", p.weak_edge_fraction);
   r.field("jump_m", p.jump_m);
@@ -46,6 +47,8 @@ void load(ParamReader& r, FeatureParams& p) {
   r.ensure(p.discontinuity_m > 0.0 && p.discontinuity_k >= 0.0, "discontinuity_m",
            "must be positive (and discontinuity_k not negative)");
   r.ensure(p.bridge_px >= 0 && p.bridge_px <= 20, "bridge_px", "must be in 0..20");
+  r.ensure(p.min_surface_height_m > 0.0, "min_surface_height_m", "must be positive");
+  r.ensure(p.min_visible_fraction > 0.0 && p.min_visible_fraction <= 1.0, "min_visible_fraction", "must be in (0, 1]");
   r.ensure(p.min_edge_height_m > 0.0, "min_edge_height_m", "must be positive");
   r.ensure(p.weak_edge_fraction > 0.0 && p.weak_edge_fraction <= 1.0, "weak_edge_fraction", "must be in (0, 1]");
   r.ensure(p.jump_m > 0.0, "jump_m", "must be positive");
@@ -118,7 +121,10 @@ void FeatureDetector::column_surfaces(const FusedDepth& d, double floor_z_F) {
     const auto k = static_cast<std::size_t>(u);
     median_[k] = median;
     tol_[k] = tol;
-    if (height < p.min_surface_height_m) continue;
+    // Near the chair I_D's rows cover less of the floor-to-ceiling band (as the histogram's columns).
+    const double top = std::min(p.ceiling_height_m, d.z_at(0, median) - floor_z_F);
+    const double bottom = std::max(p.floor_height_m, d.z_at(d.height - 1, median) - floor_z_F);
+    if (height < std::min(p.min_surface_height_m, p.min_visible_fraction * (top - bottom))) continue;
     ColumnBoundary& b = out_.columns[k];
     b.valid = true;
     b.x_m = median;
@@ -320,13 +326,17 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
   // towards the chair stands in front of the door line); VALIDATE-DOORS judges the pair.
   const auto surface_jamb = [&](const Jamb& from, int step) -> std::optional<Jamb> {
     const double behind = from.xy.x() + p.jump_m;
+    const auto surface = [&](int k) {
+      const ColumnBoundary& c = cols[static_cast<std::size_t>(k)];
+      return c.valid && c.x_m <= behind;
+    };
+    // Past the jamb's own surface (its edge may be a column or two beside the peak), then the open columns.
+    constexpr int kOwnSurfaceColumns = 3;
     int u = from.column + step;
-    while (u >= 0 && u < W) {
-      const ColumnBoundary& c = cols[static_cast<std::size_t>(u)];
-      if (c.valid && c.x_m <= behind) break;
-      u += step;
-    }
-    if (u < 0 || u >= W || std::abs(u - from.column) < 2) return std::nullopt;
+    for (int n = 0; n < kOwnSurfaceColumns && u >= 0 && u < W && surface(u); ++n) u += step;
+    const int open_from = u;
+    while (u >= 0 && u < W && !surface(u)) u += step;
+    if (u < 0 || u >= W || u == open_from) return std::nullopt;
     const ColumnBoundary& c = cols[static_cast<std::size_t>(u)];
     if (from.xy.x() - c.x_m > kMaxJambDepthDifference_m) return std::nullopt;
     return Jamb{u, u - 0.5 * step, Eigen::Vector2d(c.x_m, c.y_m), false};

@@ -31,7 +31,8 @@ struct FeatureParams {
   int bridge_px{3};                   // the gradient skips up to this many no-return pixels
   double depth_tolerance_m{0.04};     // median-depth mask: within this ...
   double depth_tolerance_k{0.02};     // ... plus this fraction of the column's median
-  double min_surface_height_m{0.3};   // a column's median surface needs this much height to count
+  double min_surface_height_m{0.3};   // a column's median surface needs this much height to count ...
+  double min_visible_fraction{0.3};   // ... or this share of the floor-to-ceiling band I_D sees at its depth, if less
   double min_edge_height_m{0.45};     // eq. (4) sum that makes a boundary column on its own
   double weak_edge_fraction{0.4};     // of min_edge_height_m: enough where a Harris corner confirms
   double jump_m{0.35};                // what is seen through an opening lies this much behind both jambs

@@ -30,9 +30,12 @@ struct Seen {
   Transform2<frame::World, frame::Vehicle> T_world_vehicle;
 };
 
-Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", const FeatureParams& params = {}) {
-  const Transform3<frame::World, frame::Vehicle> T = testing::start_pose(s);
-  const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, 0);
+// approach: the start pose scaled towards the door by this (eval-detection's poses 1.0, 0.7, 0.45), seen in frame `frame`.
+Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", const FeatureParams& params = {},
+          double approach = 1.0, std::uint64_t frame = 0) {
+  const Transform3<frame::World, frame::Vehicle> T(rotation_from_rpy(0, 0, approach * s.chair.yaw_deg * std::numbers::pi / 180.0),
+                                                   Eigen::Vector3d(approach * s.chair.x_m, approach * s.chair.y_m, 0.0));
+  const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, frame);
   std::vector<const DepthImage*> ptrs;
   for (const auto& f : frames) ptrs.push_back(&f);
   Seen seen;
@@ -120,6 +123,45 @@ TEST(FeatureDetector, ALeafSwungInAlongAJambLeavesTheOpeningToEndAtItsSurface) {
     const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
     EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
     EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
+  }
+}
+
+TEST(FeatureDetector, NearTheChairASparseLeafIsASurfaceByTheShareOfTheViewItFills) {
+  // paper_00319 of seed 21 from 1.1 m out (eval-detection's third pose, 18 deg off): a leaf swung
+  // towards the chair, seen at a grazing angle 0.4-0.6 m away, returns a pixel in a few over the
+  // 0.7 m of the floor-to-ceiling band I_D's rows cover there: 0.2-0.28 m of height per column, short
+  // of min_surface_height_m, so the opening found no other side ("no opening"). As the histogram's
+  // columns do, a column now also counts with min_visible_fraction of the band it can see, and the
+  // opening ends at the leaf.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 21, 319);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  FeatureParams whole_height;
+  whole_height.min_visible_fraction = 1.0;
+  EXPECT_FALSE(look(s, "carmine-1.09", whole_height, 0.45, 2).door.has_value()) << "the case no longer arises";
+  const Seen seen = look(s, "carmine-1.09", {}, 0.45, 2);
+  ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+}
+
+TEST(FeatureDetector, AnOpeningEndsAtTheFirstSurfacePastItsOpenColumnsNotAtItsOwnJamb) {
+  // The jamb's own surface can run a column or two past the column its edge sum peaks on (the edge's
+  // pixels straddle two columns). Walking across the opening for its other side, that column was
+  // taken for the far side, one column away, and the opening dropped. The walk now starts past the
+  // jamb's own surface. paper_00039 of seed 12 from 1.3 m out, paper_00359 of seed 21 from 1.5 m and
+  // paper_00086 of seed 11 from 1.6 m, each missed by eval-detection.
+  for (const auto& [seed, index, approach, frame] :
+       {std::tuple{12, 39, 0.45, 2}, std::tuple{21, 359, 0.45, 2}, std::tuple{11, 86, 1.0, 0}}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed),
+                                                         static_cast<std::uint64_t>(index));
+    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
+    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+    const Seen seen = look(s, "carmine-1.09", {}, approach, static_cast<std::uint64_t>(frame));
+    ASSERT_TRUE(seen.door.has_value()) << label << ": " << seen.features.gaps.size() << " gaps";
+    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03) << label;
+    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
   }
 }
 
