@@ -322,13 +322,24 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
   // continues the wall's face, receding with no depth step, and a leaf swung towards the chair and
   // seen at a grazing angle returns one pixel in a few, its ragged edge summing to too little in any
   // one column. There the opening ends at the first column past the open ones that holds a surface
-  // no more than jump_m behind the jamb and no nearer than a jamb pair may differ (a leaf swung
+  // no more than jump_m behind the door line and no nearer than a jamb pair may differ (a leaf swung
   // towards the chair stands in front of the door line); VALIDATE-DOORS judges the pair.
   const auto surface_jamb = [&](const Jamb& from, int step) -> std::optional<Jamb> {
-    const double behind = from.xy.x() + p.jump_m;
+    // Within jump_m behind the door line: on along the wall beside the jamb where that wall is seen
+    // (a door seen at an angle has its other jamb nearer or farther than this one), else square to
+    // the view. Where the wall's line runs nearly along a column's ray, up to a jamb pair's difference.
+    const Eigen::Vector2d across = -wall_direction(cols, from.column, -step, from.xy, p.wall_run_m);
+    const double square = from.xy.x();
+    const auto line_depth = [&](int k) {
+      if (across.isZero()) return square;
+      const double den = across.y() - d.y_at(k, 1.0) * across.x();
+      const double x = std::abs(den) < 1e-6 ? -1.0 : (from.xy.x() * across.y() - from.xy.y() * across.x()) / den;
+      if (x <= 0.0) return square + kMaxJambDepthDifference_m;
+      return std::clamp(x, square - kMaxJambDepthDifference_m, square + kMaxJambDepthDifference_m);
+    };
     const auto surface = [&](int k) {
       const ColumnBoundary& c = cols[static_cast<std::size_t>(k)];
-      return c.valid && c.x_m <= behind;
+      return c.valid && c.x_m <= line_depth(k) + p.jump_m;
     };
     // Past the jamb's own surface (its edge may be a column or two beside the peak), then the open columns.
     constexpr int kOwnSurfaceColumns = 3;

@@ -165,6 +165,29 @@ TEST(FeatureDetector, AnOpeningEndsAtTheFirstSurfacePastItsOpenColumnsNotAtItsOw
   }
 }
 
+TEST(FeatureDetector, SeenAtAnAngleTheOpeningEndsAtTheFirstSurfaceNearTheDoorLine) {
+  // A leaf swung in along one jamb, the door seen at an angle: from the stepped jamb the other lies
+  // farther along the slanted door line than jump_m behind it, so the first surface within jump_m
+  // of the stepped jamb's depth was none (the leaf recedes from its hinge, the wall past the hinge
+  // farther still), and eval-detection missed each pose below ("no opening"). The opening now ends at
+  // the first surface within jump_m behind the line the wall beside the stepped jamb runs on.
+  // paper_00082 of seed 12 (1.6 m wide, hinged right, 16 deg off), paper_00077 of seed 12 (hinged
+  // left, 24 deg off), paper_00818 of seed 21 (hinged right, 37 deg off).
+  for (const auto& [seed, index, approach, frame] :
+       {std::tuple{12, 82, 0.7, 1}, std::tuple{12, 77, 0.7, 1}, std::tuple{21, 818, 1.0, 0}}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed),
+                                                         static_cast<std::uint64_t>(index));
+    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
+    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+    const Seen seen = look(s, "carmine-1.09", {}, approach, static_cast<std::uint64_t>(frame));
+    ASSERT_TRUE(seen.door.has_value()) << label << ": " << seen.features.gaps.size() << " gaps";
+    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03) << label;
+    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
+    EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
+  }
+}
+
 TEST(FeatureDetector, HarrisCornersOfTheGroundHistogramLieAtTheJambs) {
   const Seen seen = look(doorway(0.90, -2.0, 0.0, 0.0), "ideal");
   // The wall's two ends at the opening, in F: x = 2 m less F's offset ahead of the chair, y = +-0.45 m.
