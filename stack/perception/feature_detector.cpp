@@ -23,6 +23,10 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("depth_tolerance_k", p.depth_tolerance_k);
   r.field("min_surface_height_m", p.min_surface_height_m);
   r.field("min_visible_fraction", p.min_visible_fraction);
+  r.field("sparse_surface_returns", p.sparse_surface_returns);
+  r.field("sparse_surface_fraction", p.sparse_surface_fraction);
+  r.field("sparse_run_columns", p.sparse_run_columns);
+  r.field("sparse_run_gap", p.sparse_run_gap);
   r.field("min_edge_height_m", p.min_edge_height_m);
   r.field("weak_edge_fraction", p.weak_edge_fraction);
   r.field("jump_m", p.jump_m);
@@ -49,6 +53,10 @@ void load(ParamReader& r, FeatureParams& p) {
   r.ensure(p.bridge_px >= 0 && p.bridge_px <= 20, "bridge_px", "must be in 0..20");
   r.ensure(p.min_surface_height_m > 0.0, "min_surface_height_m", "must be positive");
   r.ensure(p.min_visible_fraction > 0.0 && p.min_visible_fraction <= 1.0, "min_visible_fraction", "must be in (0, 1]");
+  r.ensure(p.sparse_surface_returns >= 0, "sparse_surface_returns", "must not be negative (0: off)");
+  r.ensure(p.sparse_surface_fraction > 0.5 && p.sparse_surface_fraction <= 1.0, "sparse_surface_fraction", "must be in (0.5, 1]");
+  r.ensure(p.sparse_run_columns >= 1 && p.sparse_run_columns <= 100, "sparse_run_columns", "must be in 1..100");
+  r.ensure(p.sparse_run_gap >= 0 && p.sparse_run_gap <= 20, "sparse_run_gap", "must be in 0..20");
   r.ensure(p.min_edge_height_m > 0.0, "min_edge_height_m", "must be positive");
   r.ensure(p.weak_edge_fraction > 0.0 && p.weak_edge_fraction <= 1.0, "weak_edge_fraction", "must be in (0, 1]");
   r.ensure(p.jump_m > 0.0, "jump_m", "must be positive");
@@ -99,6 +107,7 @@ void FeatureDetector::column_surfaces(const FusedDepth& d, double floor_z_F) {
   out_.columns.assign(W, ColumnBoundary{});
   median_.assign(W, 0.0f);
   tol_.assign(W, 0.0f);
+  sparse_.assign(W, false);
   scratch_.reserve(static_cast<std::size_t>(d.height));
   for (int u = 0; u < d.width; ++u) {
     scratch_.clear();
@@ -115,8 +124,12 @@ void FeatureDetector::column_surfaces(const FusedDepth& d, double floor_z_F) {
     const float median = *mid;
     const auto tol = static_cast<float>(p.depth_tolerance_m + p.depth_tolerance_k * median);
     double height = 0.0;
+    std::size_t at_median = 0;
     for (const float x : scratch_) {
-      if (std::abs(x - median) < tol) height += x / d.fy_px;
+      if (std::abs(x - median) < tol) {
+        height += x / d.fy_px;
+        ++at_median;
+      }
     }
     const auto k = static_cast<std::size_t>(u);
     median_[k] = median;
@@ -124,13 +137,51 @@ void FeatureDetector::column_surfaces(const FusedDepth& d, double floor_z_F) {
     // Near the chair I_D's rows cover less of the floor-to-ceiling band (as the histogram's columns).
     const double top = std::min(p.ceiling_height_m, d.z_at(0, median) - floor_z_F);
     const double bottom = std::max(p.floor_height_m, d.z_at(d.height - 1, median) - floor_z_F);
-    if (height < std::min(p.min_surface_height_m, p.min_visible_fraction * (top - bottom))) continue;
+    // A leaf seen at a grazing angle returns a pixel in a few, all at its depth; flying pixels scatter.
+    const bool coherent = p.sparse_surface_returns > 0 && at_median >= static_cast<std::size_t>(p.sparse_surface_returns) &&
+                          static_cast<double>(at_median) >= p.sparse_surface_fraction * static_cast<double>(scratch_.size());
+    const bool tall = height >= std::min(p.min_surface_height_m, p.min_visible_fraction * (top - bottom));
+    sparse_[k] = coherent && !tall;
+    if (!tall) continue;
     ColumnBoundary& b = out_.columns[k];
     b.valid = true;
     b.x_m = median;
     b.slope = d.y_at(u, 1.0);
     b.y_m = b.slope * median;
     b.height_m = height;
+  }
+  // Sparse columns are a surface only in a run of them, each within jump_m of the last (a leaf seen
+  // along its length); one or two beside a jamb are its edge, pixels mixed with what lies past it.
+  const int W_ = d.width;
+  for (int u = 0; u < W_;) {
+    if (!sparse_[static_cast<std::size_t>(u)]) {
+      ++u;
+      continue;
+    }
+    int end = u, members = 1, gap = 0;
+    for (int k = u + 1; k < W_ && gap <= p.sparse_run_gap; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (sparse_[kk] && std::abs(median_[kk] - median_[static_cast<std::size_t>(end)]) < p.jump_m) {
+        end = k;
+        ++members;
+        gap = 0;
+      } else {
+        ++gap;
+      }
+    }
+    if (members >= p.sparse_run_columns) {
+      for (int k = u; k <= end; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        if (!sparse_[kk]) continue;
+        ColumnBoundary& b = out_.columns[kk];
+        b.valid = true;
+        b.x_m = median_[kk];
+        b.slope = d.y_at(k, 1.0);
+        b.y_m = b.slope * b.x_m;
+        b.height_m = 0.0;
+      }
+    }
+    u = end + 1;
   }
 }
 
@@ -371,6 +422,14 @@ void FeatureDetector::pair_gaps(const FusedDepth& d) {
       add_gap(l, r);
       right_used_[k] = true;
       closed = true;
+      // A jamb far behind the other may be what is seen through the opening past a leaf swung in
+      // (its free end, the far wall): the opening may also end at the first surface near the door line.
+      if (p.surface_closes && r.xy.x() > l.xy.x() + p.jump_m) {
+        if (const auto s = surface_jamb(l, +1)) add_gap(l, *s);
+      }
+      if (p.surface_closes && l.xy.x() > r.xy.x() + p.jump_m) {
+        if (const auto s = surface_jamb(r, -1)) add_gap(*s, r);
+      }
       break;  // the first right jamb closes the opening
     }
     if (closed || !p.surface_closes) continue;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/calibration_rig.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "stack/core/yaml_params.h"
@@ -31,8 +32,9 @@ struct Seen {
 };
 
 // approach: the start pose scaled towards the door by this (eval-detection's poses 1.0, 0.7, 0.45), seen in frame `frame`.
+// calibrated: depth through the chair's intrinsic LUTs, as eval-detection and the closed loop see it.
 Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", const FeatureParams& params = {},
-          double approach = 1.0, std::uint64_t frame = 0) {
+          double approach = 1.0, std::uint64_t frame = 0, bool calibrated = false) {
   const Transform3<frame::World, frame::Vehicle> T(rotation_from_rpy(0, 0, approach * s.chair.yaw_deg * std::numbers::pi / 180.0),
                                                    Eigen::Vector3d(approach * s.chair.x_m, approach * s.chair.y_m, 0.0));
   const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, frame);
@@ -40,6 +42,11 @@ Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", const 
   for (const auto& f : frames) ptrs.push_back(&f);
   Seen seen;
   WarpFuse fuse(chair().sensors);
+  static const std::vector<std::optional<DepthLut>> luts =
+      sim::calibrate_simulated_chair(chair(), sim::structured_light_preset("carmine-1.09"));
+  for (std::size_t k = 0; calibrated && k < luts.size(); ++k) {
+    if (luts[k]) fuse.set_lut(k, &*luts[k]);
+  }
   fuse.fuse(ptrs, seen.fused);
   const double floor_z = -seen.fused.origin_vehicle_m.z();
   FeatureDetector detector(params);
@@ -135,10 +142,13 @@ TEST(FeatureDetector, NearTheChairASparseLeafIsASurfaceByTheShareOfTheViewItFill
   // opening ends at the leaf.
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 21, 319);
   const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-  FeatureParams whole_height;
+  // (A run of such columns is also a sparse surface; that rule is left out here, and tested below.)
+  FeatureParams share;
+  share.sparse_surface_returns = 0;
+  FeatureParams whole_height = share;
   whole_height.min_visible_fraction = 1.0;
   EXPECT_FALSE(look(s, "carmine-1.09", whole_height, 0.45, 2).door.has_value()) << "the case no longer arises";
-  const Seen seen = look(s, "carmine-1.09", {}, 0.45, 2);
+  const Seen seen = look(s, "carmine-1.09", share, 0.45, 2);
   ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
   EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
   const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
@@ -186,6 +196,39 @@ TEST(FeatureDetector, SeenAtAnAngleTheOpeningEndsAtTheFirstSurfaceNearTheDoorLin
     EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
     EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
   }
+}
+
+TEST(FeatureDetector, AJambFarBehindTheOtherMayBeSeenThroughTheOpening) {
+  // paper_00086 of seed 11 from 1.1 m out (15 deg off): a leaf swung in along the right jamb, its
+  // free end seen through the opening 1.2 m behind the left jamb; the first right edge across the
+  // opening is that end, and the pair ran slantwise to it (refused: yaw). Where the closing jamb
+  // lies more than jump_m behind the other, the opening may also end at the first surface near the
+  // door line: the leaf at its hinge.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 86);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s, "carmine-1.09", {}, 0.7, 1);
+  ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+}
+
+TEST(FeatureDetector, ALeafSeenAlongItsLengthIsASurfaceThoughItsReturnsAreFew) {
+  // paper_00004 of seed 11 from 1.3 m out (6 deg off), through the chair's LUTs: a leaf swung
+  // towards the chair along the right of the view, at a grazing angle, returns 10-25 % of each
+  // column's pixels, too little height for a surface in any column, so the opening had no right side
+  // ("no opening"). Each column's returns lie at one depth (flying pixels scatter), and a run of such
+  // columns is now a surface: the opening ends at the leaf.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 4);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  FeatureParams dense_only;
+  dense_only.sparse_surface_returns = 0;
+  EXPECT_FALSE(look(s, "carmine-1.09", dense_only, 0.7, 1, true).door.has_value()) << "the case no longer arises";
+  const Seen seen = look(s, "carmine-1.09", {}, 0.7, 1, true);
+  ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
 }
 
 TEST(FeatureDetector, HarrisCornersOfTheGroundHistogramLieAtTheJambs) {
