@@ -205,6 +205,7 @@ EvalSummary summarize(const std::vector<PoseResult>& results) {
     if (r.expected && r.in_range && r.visible) {
       ++s.positives_in_range;
       if (r.correct) ++s.true_positives;
+      if (r.correct && std::abs(r.width_error_m) <= kWidthWithin_m) ++s.true_positives_within_width;
     }
     if (r.detected && !r.correct) ++s.false_positives;
     if (!r.expected) {
@@ -226,6 +227,8 @@ EvalSummary summarize(const std::vector<PoseResult>& results) {
 void write_eval_json(std::ostream& o, const EvalSummary& s, const std::vector<PoseResult>& results) {
   o << "{\n  \"poses\": " << s.poses << ",\n  \"positives_in_range\": " << s.positives_in_range
     << ",\n  \"true_positives\": " << s.true_positives << ",\n  \"recall\": " << s.recall()
+    << ",\n  \"width_within_m\": " << kWidthWithin_m << ",\n  \"true_positives_within_width\": " << s.true_positives_within_width
+    << ",\n  \"recall_within_width\": " << s.recall_within_width()
     << ",\n  \"false_positives\": " << s.false_positives << ",\n  \"negatives\": " << s.negatives
     << ",\n  \"negatives_offered\": " << s.negatives_offered << ",\n  \"median_width_error_m\": " << s.median_width_error_m
     << ",\n  \"median_centre_error_m\": " << s.median_centre_error_m

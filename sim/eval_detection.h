@@ -59,10 +59,15 @@ struct PoseResult {
   std::string why;             // when nothing was detected: "no opening" or the openings' rejections
 };
 
+// A correct detection is the right door by its centre (within 0.3 m); the summary also counts those
+// whose width is within this.
+inline constexpr double kWidthWithin_m = 0.05;
+
 struct EvalSummary {
   int poses{0};
   int positives_in_range{0};  // visible, passable doors within the distance range and +-45 deg
   int true_positives{0};
+  int true_positives_within_width{0};  // of those, the width within kWidthWithin_m (a door found by its centre can be far off in width)
   int false_positives{0};   // a door where there is none, or the wrong opening
   int negatives{0};
   int negatives_offered{0}; // poses on impassable scenes where a door was reported
@@ -70,6 +75,9 @@ struct EvalSummary {
   double median_centre_error_m{0.0};
   double median_yaw_error_rad{0.0};
   double recall() const { return positives_in_range ? static_cast<double>(true_positives) / positives_in_range : 0.0; }
+  double recall_within_width() const {
+    return positives_in_range ? static_cast<double>(true_positives_within_width) / positives_in_range : 0.0;
+  }
 };
 
 std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& scenarios, const ChairModel& chair,

@@ -274,6 +274,8 @@ int cmd_eval_detection(const std::string& dir, const std::string& detector, cons
   std::printf("  recall, door in view at %.0f-%.0f m: %d / %d = %.1f %%\n", ep.min_distance_m, ep.max_distance_m, s.true_positives,
               s.positives_in_range, 100.0 * s.recall());
   std::printf("    (in view: both jamb edges and %.0f cm of wall beside each, --wall-beside)\n", 100.0 * ep.wall_beside_m);
+  std::printf("    found with the width within %.0f cm too: %d / %d = %.1f %%\n", 100.0 * sim::kWidthWithin_m,
+              s.true_positives_within_width, s.positives_in_range, 100.0 * s.recall_within_width());
   std::printf("  false positives:          %d (wrong opening or no door there)\n", s.false_positives);
   std::printf("  impassable scenes offered: %d of %d poses\n", s.negatives_offered, s.negatives);
   std::printf("  median |error|: width %.1f cm, centre %.1f cm, yaw %.1f deg\n", 100 * s.median_width_error_m,

@@ -90,7 +90,7 @@ set_tests_properties(cli.sim_wall_capture_index PROPERTIES DEPENDS cli.sim_wall_
 add_test(NAME cli.sim_eval_detection_generate COMMAND ${SIM} generate --profile paper --count 3 --seed 2 --out ${OUT}/eval_paper)
 add_test(NAME cli.sim_eval_detection COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --json ${OUT}/eval.json)
 set_tests_properties(cli.sim_eval_detection PROPERTIES DEPENDS cli.sim_eval_detection_generate
-  PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector histogram.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+")
+  PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector histogram.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+.*found with the width within 5 cm too: [0-9]+ / [0-9]+")
 add_test(NAME cli.sim_eval_detection_features COMMAND ${SIM} eval-detection --scenarios ${OUT}/eval_paper --detector features)
 set_tests_properties(cli.sim_eval_detection_features PROPERTIES DEPENDS cli.sim_eval_detection_generate
   PASS_REGULAR_EXPRESSION "3 scenarios from .* 9 poses, detector features.*recall, door in view at 1-3 m: [0-9]+ / [0-9]+")
