@@ -23,10 +23,6 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("depth_tolerance_k", p.depth_tolerance_k);
   r.field("min_surface_height_m", p.min_surface_height_m);
   r.field("min_visible_fraction", p.min_visible_fraction);
-  r.field("sparse_surface_returns", p.sparse_surface_returns);
-  r.field("sparse_surface_fraction", p.sparse_surface_fraction);
-  r.field("sparse_run_columns", p.sparse_run_columns);
-  r.field("sparse_run_gap", p.sparse_run_gap);
   r.field("min_edge_height_m", p.min_edge_height_m);
   r.field("weak_edge_fraction", p.weak_edge_fraction);
   r.field("jump_m", p.jump_m);
@@ -37,6 +33,7 @@ void load(ParamReader& r, FeatureParams& p) {
   r.field("passage_depth_m", p.passage_depth_m);
   r.field("front_from_m", p.front_from_m);
   r.section("door_line", p.door_line);
+  r.section("sparse_surface", p.sparse_surface);
   r.field("cell_m", p.cell_m);
   r.field("grid_depth_m", p.grid_depth_m);
   r.field("grid_half_width_m", p.grid_half_width_m);
@@ -53,10 +50,6 @@ void load(ParamReader& r, FeatureParams& p) {
   r.ensure(p.bridge_px >= 0 && p.bridge_px <= 20, "bridge_px", "must be in 0..20");
   r.ensure(p.min_surface_height_m > 0.0, "min_surface_height_m", "must be positive");
   r.ensure(p.min_visible_fraction > 0.0 && p.min_visible_fraction <= 1.0, "min_visible_fraction", "must be in (0, 1]");
-  r.ensure(p.sparse_surface_returns >= 0, "sparse_surface_returns", "must not be negative (0: off)");
-  r.ensure(p.sparse_surface_fraction > 0.5 && p.sparse_surface_fraction <= 1.0, "sparse_surface_fraction", "must be in (0.5, 1]");
-  r.ensure(p.sparse_run_columns >= 1 && p.sparse_run_columns <= 100, "sparse_run_columns", "must be in 1..100");
-  r.ensure(p.sparse_run_gap >= 0 && p.sparse_run_gap <= 20, "sparse_run_gap", "must be in 0..20");
   r.ensure(p.min_edge_height_m > 0.0, "min_edge_height_m", "must be positive");
   r.ensure(p.weak_edge_fraction > 0.0 && p.weak_edge_fraction <= 1.0, "weak_edge_fraction", "must be in (0, 1]");
   r.ensure(p.jump_m > 0.0, "jump_m", "must be positive");
@@ -137,12 +130,10 @@ void FeatureDetector::column_surfaces(const FusedDepth& d, double floor_z_F) {
     // Near the chair I_D's rows cover less of the floor-to-ceiling band (as the histogram's columns).
     const double top = std::min(p.ceiling_height_m, d.z_at(0, median) - floor_z_F);
     const double bottom = std::max(p.floor_height_m, d.z_at(d.height - 1, median) - floor_z_F);
-    // A leaf seen at a grazing angle returns a pixel in a few, all at its depth; flying pixels scatter.
-    const bool coherent = p.sparse_surface_returns > 0 && at_median >= static_cast<std::size_t>(p.sparse_surface_returns) &&
-                          static_cast<double>(at_median) >= p.sparse_surface_fraction * static_cast<double>(scratch_.size());
-    const bool tall = height >= std::min(p.min_surface_height_m, p.min_visible_fraction * (top - bottom));
-    sparse_[k] = coherent && !tall;
-    if (!tall) continue;
+    if (height < std::min(p.min_surface_height_m, p.min_visible_fraction * (top - bottom))) {
+      sparse_[k] = coherent_returns(at_median, scratch_.size(), p.sparse_surface);
+      continue;
+    }
     ColumnBoundary& b = out_.columns[k];
     b.valid = true;
     b.x_m = median;
@@ -150,39 +141,7 @@ void FeatureDetector::column_surfaces(const FusedDepth& d, double floor_z_F) {
     b.y_m = b.slope * median;
     b.height_m = height;
   }
-  // Sparse columns are a surface only in a run of them, each within jump_m of the last (a leaf seen
-  // along its length); one or two beside a jamb are its edge, pixels mixed with what lies past it.
-  const int W_ = d.width;
-  for (int u = 0; u < W_;) {
-    if (!sparse_[static_cast<std::size_t>(u)]) {
-      ++u;
-      continue;
-    }
-    int end = u, members = 1, gap = 0;
-    for (int k = u + 1; k < W_ && gap <= p.sparse_run_gap; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      if (sparse_[kk] && std::abs(median_[kk] - median_[static_cast<std::size_t>(end)]) < p.jump_m) {
-        end = k;
-        ++members;
-        gap = 0;
-      } else {
-        ++gap;
-      }
-    }
-    if (members >= p.sparse_run_columns) {
-      for (int k = u; k <= end; ++k) {
-        const auto kk = static_cast<std::size_t>(k);
-        if (!sparse_[kk]) continue;
-        ColumnBoundary& b = out_.columns[kk];
-        b.valid = true;
-        b.x_m = median_[kk];
-        b.slope = d.y_at(k, 1.0);
-        b.y_m = b.slope * b.x_m;
-        b.height_m = 0.0;
-      }
-    }
-    u = end + 1;
-  }
+  if (p.sparse_surface.min_returns > 0) add_sparse_runs(d, median_, sparse_, p.jump_m, p.sparse_surface, out_.columns);
 }
 
 void FeatureDetector::edge_sums(const FusedDepth& d, double floor_z_F) {

@@ -32,11 +32,7 @@ struct FeatureParams {
   double depth_tolerance_m{0.04};     // median-depth mask: within this ...
   double depth_tolerance_k{0.02};     // ... plus this fraction of the column's median
   double min_surface_height_m{0.3};   // a column's median surface needs this much height to count ...
-  double min_visible_fraction{0.3};   // ... or this share of the floor-to-ceiling band I_D sees at its depth, if less;
-  int sparse_surface_returns{10};     // or, however little height, this many returns (0: off) ...
-  double sparse_surface_fraction{0.9};  // ... of which this share lie at the median (a leaf at a grazing angle),
-  int sparse_run_columns{8};          // in a run of this many such columns ...
-  int sparse_run_gap{2};              // ... with at most this many others between two of them
+  double min_visible_fraction{0.3};   // ... or this share of the floor-to-ceiling band I_D sees at its depth, if less
   double min_edge_height_m{0.45};     // eq. (4) sum that makes a boundary column on its own
   double weak_edge_fraction{0.4};     // of min_edge_height_m: enough where a Harris corner confirms
   double jump_m{0.35};                // what is seen through an opening lies this much behind both jambs
@@ -47,6 +43,7 @@ struct FeatureParams {
   double passage_depth_m{0.99};       // ... to this far past it (a door leaf) narrows the opening
   double front_from_m{0.05};          // and from this far in front of it (a leaf swung out; casings stand out less)
   DoorLineParams door_line;           // the jambs placed on the wall's fitted line (section door_line)
+  SparseSurfaceParams sparse_surface;  // columns made surfaces by coherent returns (section sparse_surface)
   // H(x, y): the ground-plane occupancy histogram for the Harris corners.
   double cell_m{0.05};                // cell size
   double grid_depth_m{4.5};           // x from 0 to this (F frame)
@@ -98,7 +95,7 @@ class FeatureDetector {
   FeatureBoundaries out_;
   std::vector<float> median_;  // per column, 0 where none
   std::vector<float> tol_;
-  std::vector<bool> sparse_;  // per column: returns few but coherent (see sparse_surface_returns)
+  std::vector<bool> sparse_;  // per column: too little height, but coherent returns (SparseSurfaceParams)
   std::vector<float> scratch_;
   std::vector<float> grid_;      // H(x, y), row-major: rows along x, columns along y
   std::vector<float> response_;  // cornerHarris of it

@@ -26,6 +26,53 @@ void load(ParamReader& r, DoorLineParams& p) {
   r.ensure(p.max_run_angle_rad > 0.0 && p.max_run_angle_rad <= 1.5708, "max_run_angle_rad", "must be in (0, pi/2]");
 }
 
+void load(ParamReader& r, SparseSurfaceParams& p) {
+  r.field("min_returns", p.min_returns);
+  r.field("fraction", p.fraction);
+  r.field("run_columns", p.run_columns);
+  r.field("run_gap", p.run_gap);
+  r.ensure(p.min_returns >= 0, "min_returns", "must not be negative (0: off)");
+  r.ensure(p.fraction > 0.5 && p.fraction <= 1.0, "fraction", "must be in (0.5, 1]");
+  r.ensure(p.run_columns >= 1 && p.run_columns <= 100, "run_columns", "must be in 1..100");
+  r.ensure(p.run_gap >= 0 && p.run_gap <= 20, "run_gap", "must be in 0..20");
+}
+
+void add_sparse_runs(const FusedDepth& d, const std::vector<float>& median, const std::vector<bool>& coherent,
+                     double jump_m, const SparseSurfaceParams& p, std::vector<ColumnBoundary>& columns) {
+  const int W = d.width;
+  for (int u = 0; u < W;) {
+    if (!coherent[static_cast<std::size_t>(u)]) {
+      ++u;
+      continue;
+    }
+    int end = u, members = 1, gap = 0;
+    for (int k = u + 1; k < W && gap <= p.run_gap; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (coherent[kk] && std::abs(median[kk] - median[static_cast<std::size_t>(end)]) < jump_m) {
+        end = k;
+        ++members;
+        gap = 0;
+      } else {
+        ++gap;
+      }
+    }
+    if (members >= p.run_columns) {
+      for (int k = u; k <= end; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        if (!coherent[kk] || columns[kk].valid) continue;
+        ColumnBoundary& b = columns[kk];
+        b.valid = true;
+        b.x_m = median[kk];
+        b.slope = d.y_at(k, 1.0);
+        b.y_m = b.slope * b.x_m;
+        b.height_m = 0.0;
+        b.sparse = true;
+      }
+    }
+    u = end + 1;
+  }
+}
+
 void load(ParamReader& r, HistogramParams& p) {
   r.field("floor_height_m", p.floor_height_m);
   r.field("ceiling_height_m", p.ceiling_height_m);
@@ -42,6 +89,7 @@ void load(ParamReader& r, HistogramParams& p) {
   r.field("passage_depth_m", p.passage_depth_m);
   r.field("front_from_m", p.front_from_m);
   r.section("door_line", p.door_line);
+  r.section("sparse_surface", p.sparse_surface);
   r.ensure(p.passage_from_m < p.passage_depth_m, "passage_depth_m", "must exceed passage_from_m");
   r.ensure(p.jamb_skip_columns >= 0 && p.jamb_skip_columns <= 50, "jamb_skip_columns", "must be in 0..50");
   r.ensure(p.jamb_columns >= 1 && p.jamb_columns <= 50, "jamb_columns", "must be in 1..50");
@@ -59,6 +107,8 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
   const std::vector<float> rise = d.rise_per_row();  // a division per row, not per pixel
   const auto max_range = static_cast<float>(p.max_range_m);
   const auto band_lo = static_cast<float>(floor_z_F + p.floor_height_m), band_hi = static_cast<float>(floor_z_F + p.ceiling_height_m);
+  std::vector<float> medians(static_cast<std::size_t>(W), 0.0f);
+  std::vector<bool> coherent(static_cast<std::size_t>(W), false);
   for (int u = 0; u < W; ++u) {
     const float* __restrict x_col = d.x_m.data() + u;
     float* __restrict const kept = column.data();
@@ -76,13 +126,21 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
     const double median = *mid;
     const double tol = p.depth_tolerance_m + p.depth_tolerance_k * median;
     double height = 0.0;
+    std::size_t at_median = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      if (std::abs(kept[k] - median) < tol) height += kept[k] / d.fy_px;  // one pixel's metric height at its depth
+      if (std::abs(kept[k] - median) < tol) {
+        height += kept[k] / d.fy_px;  // one pixel's metric height at its depth
+        ++at_median;
+      }
     }
     // The floor-to-ceiling band I_D's rows cover at the median depth.
     const double top = std::min(p.ceiling_height_m, d.z_at(0, median) - floor_z_F);
     const double bottom = std::max(p.floor_height_m, d.z_at(d.height - 1, median) - floor_z_F);
-    if (height < std::min(p.min_height_m, p.min_visible_fraction * (top - bottom))) continue;
+    if (height < std::min(p.min_height_m, p.min_visible_fraction * (top - bottom))) {
+      medians[static_cast<std::size_t>(u)] = static_cast<float>(median);
+      coherent[static_cast<std::size_t>(u)] = coherent_returns(at_median, n, p.sparse_surface);
+      continue;
+    }
     ColumnBoundary& b = out[static_cast<std::size_t>(u)];
     b.valid = true;
     b.x_m = median;
@@ -90,6 +148,7 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
     b.y_m = b.slope * median;
     b.height_m = height;
   }
+  if (p.sparse_surface.min_returns > 0) add_sparse_runs(d, medians, coherent, p.jump_m, p.sparse_surface, out);
 }
 
 void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c, double from_m, double depth_m,
@@ -146,7 +205,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     const Eigen::Vector2d from(c[static_cast<std::size_t>(edges[side])].x_m, c[static_cast<std::size_t>(edges[side])].y_m);
     for (long k = edges[side]; k >= 0 && k < n; k += step) {
       const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
-      if (!b.valid) continue;
+      if (!b.valid || b.sparse) continue;
       const Eigen::Vector2d xy(b.x_m, b.y_m);
       if ((xy - from).norm() > p.run_m) break;
       pts.push_back({static_cast<int>(k), side, xy});
@@ -317,7 +376,7 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
   int n = 0;
   for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(c.size()); k += step) {
     const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
-    if (!b.valid) continue;
+    if (!b.valid || b.sparse) continue;
     const Eigen::Vector2d xy(b.x_m, b.y_m);
     const double r = (xy - from).norm();
     if (r > run_m) break;

@@ -6,6 +6,7 @@
 // Doorway boundaries are where the boundary steps far (into the opening) and
 // back near again: the jambs.
 
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,6 +35,25 @@ struct DoorLineParams {
 };
 void load(ParamReader& r, DoorLineParams& p);
 
+// Sparse surfaces: a leaf seen along its length at a grazing angle returns a pixel in a few, all
+// at its depth, too little height for any one column; flying pixels scatter in depth. A run of
+// columns whose few returns lie at one depth is a surface. Both detectors hold one, under the
+// key `sparse_surface`.
+struct SparseSurfaceParams {
+  int min_returns{10};     // a column's in-band returns, at least (0: the rule is off) ...
+  double fraction{0.9};    // ... of which this share lie at its median
+  int run_columns{8};      // such columns in a run, each within jump_m of the last ...
+  int run_gap{2};          // ... with at most this many others between two of them
+};
+void load(ParamReader& r, SparseSurfaceParams& p);
+
+// Whether a column with `in_band` returns, `at_median` of them at its median, is coherent.
+inline bool coherent_returns(std::size_t at_median, std::size_t in_band, const SparseSurfaceParams& p) {
+  return p.min_returns > 0 && at_median >= static_cast<std::size_t>(p.min_returns) &&
+         static_cast<double>(at_median) >= p.fraction * static_cast<double>(in_band);
+}
+
+
 struct HistogramParams {
   double floor_height_m{0.10};     // pixels lower than this above the floor are floor
   double ceiling_height_m{1.90};   // and higher than this ceiling, header or lintel
@@ -51,6 +71,7 @@ struct HistogramParams {
   double passage_depth_m{0.99};    // ... to this far past it (a door leaf) narrows the opening
   double front_from_m{0.05};       // and from this far in front of it (a leaf swung out; casings stand out less)
   DoorLineParams door_line;        // the jambs placed on the wall's fitted line (section door_line)
+  SparseSurfaceParams sparse_surface;  // columns made boundaries by coherent returns (section sparse_surface)
 };
 void load(ParamReader& r, HistogramParams& p);
 
@@ -61,7 +82,14 @@ struct ColumnBoundary {
   double y_m{0.0};       // left, F frame
   double height_m{0.0};  // accumulated height at the median depth
   double slope{0.0};     // the column's ray: y = slope * x
+  bool sparse{false};    // a sparse surface (add_sparse_runs): a leaf at a grazing angle, never a door's wall
 };
+
+// Makes boundaries of the runs of coherent columns (`coherent`, per column, for those short of a
+// boundary's height; `median`, per column) that are run_columns long; one or two beside a jamb are
+// its edge, pixels mixed with what lies past it, and stay none. Shared by both detectors.
+void add_sparse_runs(const FusedDepth& depth, const std::vector<float>& median, const std::vector<bool>& coherent,
+                     double jump_m, const SparseSurfaceParams& params, std::vector<ColumnBoundary>& columns);
 
 // Per column (u = 0 .. width-1). floor_z_F: the floor's height in F (F's origin height, negated).
 void occupancy_histogram(const FusedDepth& depth, const HistogramParams& params, double floor_z_F,

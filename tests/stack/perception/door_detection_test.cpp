@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/calibration_rig.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/sensor/depth_camera.h"
 #include "stack/perception/depth_lut.h"
@@ -43,17 +44,22 @@ std::string why(const Seen& seen) {
   return out;
 }
 
+// calibrated: depth through the chair's intrinsic LUTs, as eval-detection and the closed loop see it.
 Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::uint64_t frame = 0,
-          const DoorValidationParams& vp = {}) {
+          const DoorValidationParams& vp = {}, const HistogramParams& hp = {}, bool calibrated = false) {
   const Transform3<frame::World, frame::Vehicle> T = testing::start_pose(s);
   const std::vector<DepthImage> frames = testing::render_sensors(s, T, preset, frame);
   std::vector<const DepthImage*> ptrs;
   for (const auto& f : frames) ptrs.push_back(&f);
   Seen seen;
   WarpFuse fuse(chair().sensors);
+  static const std::vector<std::optional<DepthLut>> luts =
+      sim::calibrate_simulated_chair(chair(), sim::structured_light_preset("carmine-1.09"));
+  for (std::size_t k = 0; calibrated && k < luts.size(); ++k) {
+    if (luts[k]) fuse.set_lut(k, &*luts[k]);
+  }
   fuse.fuse(ptrs, seen.fused);
   const double floor_z = -seen.fused.origin_vehicle_m.z();
-  const HistogramParams hp;
   occupancy_histogram(seen.fused, hp, floor_z, seen.columns);
   seen.candidates = validate_doors(find_gaps(seen.columns, hp), seen.fused, vp, floor_z);
   seen.door = nearest_door(seen.candidates);
@@ -272,6 +278,55 @@ TEST(DoorDetection, AWallThatStartsAtTheEdgeOfASensorsViewIsNoJamb) {
     EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(), [&](const DoorCandidate& c) {
       return c.rejection == DoorRejection::kViewEdge && std::abs(c.door.width_m - without.door->width_m) < 0.02;
     })) << label << ":" << why(seen);
+  }
+}
+
+// The scenario with its chair moved a share of the way from the door (eval-detection's poses 1.0, 0.7, 0.45).
+worlds::Scenario approached(worlds::Scenario s, double share) {
+  s.chair = {share * s.chair.x_m, share * s.chair.y_m, share * s.chair.yaw_deg};
+  return s;
+}
+
+TEST(DoorDetection, ALeafSeenAlongItsLengthIsASurfaceThoughItsReturnsAreFew) {
+  // paper_00004 of seed 11 from 1.3 m out (6 deg off), through the chair's LUTs, the pose
+  // eval-detection missed: a leaf swung towards the chair along the right of the view, at a grazing
+  // angle, returns 10-25 % of each column's pixels, too little height for a boundary in any column,
+  // so the opening ran on to a sliver beside the jamb ("narrow"). Every one of a column's returns lies
+  // at the leaf's depth (flying pixels scatter), and a run of such columns is now a boundary.
+  const worlds::Scenario s = approached(worlds::generate_scenario(worlds::Profile::kPaper, 11, 4), 0.7);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  HistogramParams dense_only;
+  dense_only.sparse_surface.min_returns = 0;
+  EXPECT_FALSE(look(s, "carmine-1.09", 1, {}, dense_only, true).door.has_value()) << "the case no longer arises";
+  const Seen seen = look(s, "carmine-1.09", 1, {}, {}, true);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+  EXPECT_TRUE(std::any_of(seen.columns.begin(), seen.columns.end(), [](const ColumnBoundary& c) { return c.sparse; }));
+}
+
+TEST(DoorDetection, ASideWallSeenAtAGrazingAngleIsNoDoorWall) {
+  // Two corridor mouths of the negatives, no door in either, through the chair's LUTs at the
+  // 0.45 approach pose. negatives_00081 of seed 21 (0.9 m out): without sparse boundaries the
+  // side walls' grazing returns stop short, and a slanted "door" between a point on each was
+  // offered; with them the side wall runs on, a wall ending where the columns past it see beyond
+  // the line, no door's. negatives_00114 of seed 13 (0.8 m out): a side wall seen along its length
+  // is a run of sparse boundaries, and a slanted "door" from its far end took it for the door's
+  // wall; a sparse boundary is a leaf at a grazing angle, never a door's wall (it counts for
+  // neither the wall beside a jamb nor the door line).
+  const worlds::Scenario mouth81 = approached(worlds::generate_scenario(worlds::Profile::kNegatives, 21, 81), 0.45);
+  const worlds::Scenario mouth114 = approached(worlds::generate_scenario(worlds::Profile::kNegatives, 13, 114), 0.45);
+  ASSERT_EQ(mouth81.layout, worlds::Layout::kCorridor);
+  ASSERT_EQ(mouth114.layout, worlds::Layout::kCorridor);
+  HistogramParams dense_only;
+  dense_only.sparse_surface.min_returns = 0;
+  EXPECT_TRUE(look(mouth81, "carmine-1.09", 2, {}, dense_only, true).door.has_value()) << "the case no longer arises";
+  for (const auto& [scene, label] : {std::pair{mouth81, "negatives_00081"}, std::pair{mouth114, "negatives_00114"}}) {
+    const Seen seen = look(scene, "carmine-1.09", 2, {}, {}, true);
+    EXPECT_FALSE(seen.door.has_value()) << label << ":" << why(seen);
+    EXPECT_TRUE(std::any_of(seen.columns.begin(), seen.columns.end(), [](const ColumnBoundary& c) { return c.sparse; }))
+        << label << ": no sparse boundary";
   }
 }
 

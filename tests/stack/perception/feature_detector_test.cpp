@@ -144,7 +144,7 @@ TEST(FeatureDetector, NearTheChairASparseLeafIsASurfaceByTheShareOfTheViewItFill
   const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
   // (A run of such columns is also a sparse surface; that rule is left out here, and tested below.)
   FeatureParams share;
-  share.sparse_surface_returns = 0;
+  share.sparse_surface.min_returns = 0;
   FeatureParams whole_height = share;
   whole_height.min_visible_fraction = 1.0;
   EXPECT_FALSE(look(s, "carmine-1.09", whole_height, 0.45, 2).door.has_value()) << "the case no longer arises";
@@ -222,7 +222,7 @@ TEST(FeatureDetector, ALeafSeenAlongItsLengthIsASurfaceThoughItsReturnsAreFew) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 4);
   const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
   FeatureParams dense_only;
-  dense_only.sparse_surface_returns = 0;
+  dense_only.sparse_surface.min_returns = 0;
   EXPECT_FALSE(look(s, "carmine-1.09", dense_only, 0.7, 1, true).door.has_value()) << "the case no longer arises";
   const Seen seen = look(s, "carmine-1.09", {}, 0.7, 1, true);
   ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
@@ -276,6 +276,29 @@ TEST(FeatureDetector, ParamsLoadStrictly) {
   EXPECT_FALSE(p.surface_closes);
   ParamReader bad = ParamReader::from_string("harris_aperture: 4\n", "features.yaml");
   EXPECT_THROW(load(bad, p), ParamError);
+  // The sparse-surface section, shared with the histogram's: read, and checked.
+  ParamReader sparse = ParamReader::from_string(
+      "min_visible_fraction: 0.5\nsparse_surface:\n  min_returns: 0\n  run_columns: 12\n", "features.yaml");
+  FeatureParams q;
+  load(sparse, q);
+  sparse.finish();
+  EXPECT_DOUBLE_EQ(q.min_visible_fraction, 0.5);
+  EXPECT_EQ(q.sparse_surface.min_returns, 0);
+  EXPECT_EQ(q.sparse_surface.run_columns, 12);
+  ParamReader half = ParamReader::from_string("sparse_surface:\n  fraction: 0.4\n", "features.yaml");
+  EXPECT_THROW(load(half, q), ParamError);
+  HistogramParams h;
+  ParamReader hist = ParamReader::from_string("sparse_surface:\n  run_gap: 3\n", "copilot.yaml");
+  load(hist, h);
+  hist.finish();
+  EXPECT_EQ(h.sparse_surface.run_gap, 3);
+  ParamReader typo = ParamReader::from_string("sparse_surface:\n  run_colums: 3\n", "copilot.yaml");
+  EXPECT_THROW(
+      {
+        load(typo, h);
+        typo.finish();
+      },
+      ParamError);  // named: "copilot.yaml:2: sparse_surface.run_colums: unknown key"
 }
 
 }  // namespace
