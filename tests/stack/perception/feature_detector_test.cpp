@@ -155,24 +155,30 @@ TEST(FeatureDetector, NearTheChairASparseLeafIsASurfaceByTheShareOfTheViewItFill
   EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
 }
 
+// paper_<index> of `seed` from eval-detection's pose (approach, frame): a door found at the clear
+// opening's width and lateral centre (3 cm), and its centre on the door line (5 cm).
+void expect_found_at_pose(int seed, int index, double approach, int frame) {
+  const worlds::Scenario s =
+      worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index));
+  const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s, "carmine-1.09", {}, approach, static_cast<std::uint64_t>(frame));
+  ASSERT_TRUE(seen.door.has_value()) << label << ": " << seen.features.gaps.size() << " gaps";
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03) << label;
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
+  EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
+}
+
 TEST(FeatureDetector, AnOpeningEndsAtTheFirstSurfacePastItsOpenColumnsNotAtItsOwnJamb) {
   // The jamb's own surface can run a column or two past the column its edge sum peaks on (the edge's
   // pixels straddle two columns). Walking across the opening for its other side, that column was
   // taken for the far side, one column away, and the opening dropped. The walk now starts past the
   // jamb's own surface. paper_00039 of seed 12 from 1.3 m out, paper_00359 of seed 21 from 1.5 m and
   // paper_00086 of seed 11 from 1.6 m, each missed by eval-detection.
-  for (const auto& [seed, index, approach, frame] :
-       {std::tuple{12, 39, 0.45, 2}, std::tuple{21, 359, 0.45, 2}, std::tuple{11, 86, 1.0, 0}}) {
-    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed),
-                                                         static_cast<std::uint64_t>(index));
-    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
-    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-    const Seen seen = look(s, "carmine-1.09", {}, approach, static_cast<std::uint64_t>(frame));
-    ASSERT_TRUE(seen.door.has_value()) << label << ": " << seen.features.gaps.size() << " gaps";
-    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03) << label;
-    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
-  }
+  expect_found_at_pose(12, 39, 0.45, 2);
+  expect_found_at_pose(21, 359, 0.45, 2);
+  expect_found_at_pose(11, 86, 1.0, 0);
 }
 
 TEST(FeatureDetector, SeenAtAnAngleTheOpeningEndsAtTheFirstSurfaceNearTheDoorLine) {
@@ -183,19 +189,9 @@ TEST(FeatureDetector, SeenAtAnAngleTheOpeningEndsAtTheFirstSurfaceNearTheDoorLin
   // the first surface within jump_m behind the line the wall beside the stepped jamb runs on.
   // paper_00082 of seed 12 (1.6 m wide, hinged right, 16 deg off), paper_00077 of seed 12 (hinged
   // left, 24 deg off), paper_00818 of seed 21 (hinged right, 37 deg off).
-  for (const auto& [seed, index, approach, frame] :
-       {std::tuple{12, 82, 0.7, 1}, std::tuple{12, 77, 0.7, 1}, std::tuple{21, 818, 1.0, 0}}) {
-    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed),
-                                                         static_cast<std::uint64_t>(index));
-    const std::string label = "paper_" + std::to_string(index) + " of seed " + std::to_string(seed);
-    const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-    const Seen seen = look(s, "carmine-1.09", {}, approach, static_cast<std::uint64_t>(frame));
-    ASSERT_TRUE(seen.door.has_value()) << label << ": " << seen.features.gaps.size() << " gaps";
-    EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03) << label;
-    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-    EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03) << label;
-    EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
-  }
+  expect_found_at_pose(12, 82, 0.7, 1);
+  expect_found_at_pose(12, 77, 0.7, 1);
+  expect_found_at_pose(21, 818, 1.0, 0);
 }
 
 TEST(FeatureDetector, AJambFarBehindTheOtherMayBeSeenThroughTheOpening) {
@@ -204,13 +200,7 @@ TEST(FeatureDetector, AJambFarBehindTheOtherMayBeSeenThroughTheOpening) {
   // opening is that end, and the pair ran slantwise to it (refused: yaw). Where the closing jamb
   // lies more than jump_m behind the other, the opening may also end at the first surface near the
   // door line: the leaf at its hinge.
-  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 86);
-  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-  const Seen seen = look(s, "carmine-1.09", {}, 0.7, 1);
-  ASSERT_TRUE(seen.door.has_value()) << seen.features.gaps.size() << " gaps";
-  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
-  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+  expect_found_at_pose(11, 86, 0.7, 1);
 }
 
 TEST(FeatureDetector, ALeafSeenAlongItsLengthIsASurfaceThoughItsReturnsAreFew) {
