@@ -25,6 +25,7 @@ copilot_test(stack/perception/door_detection_test.cpp DEPS copilot_perception co
 copilot_test(stack/perception/feature_detector_test.cpp DEPS copilot_perception copilot_sim)
 copilot_test(stack/perception/door_validation_test.cpp DEPS copilot_perception)
 copilot_test(stack/perception/door_tracker_test.cpp DEPS copilot_perception)
+copilot_test(stack/perception/sparse_surface_test.cpp DEPS copilot_perception)
 copilot_test(stack/perception/depth_lut_test.cpp DEPS copilot_perception copilot_sim)
 copilot_test(stack/perception/wall_plane_test.cpp DEPS copilot_perception copilot_sim)
 copilot_test(stack/io/chair_protocol_test.cpp DEPS copilot_io)

@@ -36,7 +36,8 @@ struct FeatureParams {
   double min_edge_height_m{0.45};     // eq. (4) sum that makes a boundary column on its own
   double weak_edge_fraction{0.4};     // of min_edge_height_m: enough where a Harris corner confirms
   double jump_m{0.35};                // what is seen through an opening lies this much behind both jambs
-  bool surface_closes{true};          // a jamb with no edge across the opening pairs with the first surface there
+  bool surface_closes{true};          // a jamb with no edge across the opening (or whose closing edge lies
+                                      // jump_m deeper) pairs with the first surface near the door line there
   int jamb_columns{12};               // columns beside a jamb whose near (20th-percentile) depth places it
   double wall_run_m{0.25};            // how far beside a jamb the wall's direction is measured
   double passage_from_m{0.02};        // a surface between the jambs from this far past the door line (a stop, a leaf) ...

@@ -40,26 +40,28 @@ void load(ParamReader& r, SparseSurfaceParams& p) {
 void add_sparse_runs(const FusedDepth& d, const std::vector<float>& median, const std::vector<bool>& coherent,
                      double jump_m, const SparseSurfaceParams& p, std::vector<ColumnBoundary>& columns) {
   const int W = d.width;
+  std::vector<int> run;  // the run's members: a coherent column too far from the last is no member
   for (int u = 0; u < W;) {
     if (!coherent[static_cast<std::size_t>(u)]) {
       ++u;
       continue;
     }
-    int end = u, members = 1, gap = 0;
+    run.assign(1, u);
+    int gap = 0;
     for (int k = u + 1; k < W && gap <= p.run_gap; ++k) {
       const auto kk = static_cast<std::size_t>(k);
-      if (coherent[kk] && std::abs(median[kk] - median[static_cast<std::size_t>(end)]) < jump_m) {
-        end = k;
-        ++members;
+      if (coherent[kk] && std::abs(median[kk] - median[static_cast<std::size_t>(run.back())]) < jump_m) {
+        run.push_back(k);
         gap = 0;
       } else {
         ++gap;
       }
     }
-    if (members >= p.run_columns) {
-      for (int k = u; k <= end; ++k) {
+    const int end = run.back();
+    if (static_cast<int>(run.size()) >= p.run_columns) {
+      for (const int k : run) {
         const auto kk = static_cast<std::size_t>(k);
-        if (!coherent[kk] || columns[kk].valid) continue;
+        if (columns[kk].valid) continue;
         ColumnBoundary& b = columns[kk];
         b.valid = true;
         b.x_m = median[kk];

@@ -139,14 +139,15 @@ void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>&
 // edge column, its boundary projected onto the line. A gap with too
 // few boundaries on one line, or a line more than max_angle_rad (50 deg) from facing the chair,
 // is left as it is. True if both jambs end on the line (each side had a boundary
-// on it). Shared by both detectors.
+// on it). Sparse boundaries take no part (a leaf at a grazing angle is no wall). Shared by both detectors.
 bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, const DoorLineParams& params);
 
 // The direction the boundaries run beside a jamb: from `from` to the farthest
 // valid boundary within run_m of it, walking from column `edge` by `step` (+-1);
 // zero if none lies farther than half of run_m, or fewer than five lie within
 // it. `end_column` (optional): the column of the last valid boundary within
-// run_m on that walk, -1 if none.
+// run_m on that walk, -1 if none. Sparse boundaries (a leaf at a grazing angle) are no wall:
+// skipped.
 // Shared by both detectors.
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& columns, int edge, int step,
                                const Eigen::Vector2d& from, double run_m, int* end_column = nullptr);

@@ -263,12 +263,12 @@ TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
 // jambs left the view, 2.53 m from the door: beyond commit_distance_m 2.5 that ended the
 // traversal ("door lost"). Since the leaf's sparse returns are a boundary (the sixteenth
 // session), the tracker keeps the door until 1.4-1.5 m, where the detour turns it out of view:
-// beyond a commit_distance_m of 1.4 that ends the traversal. Kept within 3.0 m, the committed
-// door (held in the odometry frame) steers it round the leaf and through.
+// beyond a commit_distance_m of 1.0 that ends the traversal (with 1.5 it goes through). Kept
+// within 3.0 m, the committed door (held in the odometry frame) steers it round the leaf and through.
 TEST(ClosedLoop, TheCommittedDoorIsKeptWhileADetourTurnsTheChairAwayFromIt) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 491);
   EpisodeParams near_only = calibrated();
-  near_only.stack.commit_distance_m = 1.4;
+  near_only.stack.commit_distance_m = 1.0;
   const EpisodeResult lost = run_episode(s, chair(), near_only);
   EXPECT_NE(lost.outcome, Outcome::kSuccess) << s.name << ": " << lost.detail;
   EXPECT_NE(lost.detail.find("door lost"), std::string::npos) << lost.detail;
