@@ -39,39 +39,44 @@ void load(ParamReader& r, SparseSurfaceParams& p) {
 
 void add_sparse_runs(const FusedDepth& d, const std::vector<float>& median, const std::vector<bool>& coherent,
                      double jump_m, const SparseSurfaceParams& p, std::vector<ColumnBoundary>& columns) {
+  // The run's members are marked as they join it (a coherent column too far from the last is no
+  // member), and unmarked if the run ends short; a column that is a boundary already is left alone.
   const int W = d.width;
-  std::vector<int> run;  // the run's members: a coherent column too far from the last is no member
+  const auto mark = [&](int k) {
+    ColumnBoundary& b = columns[static_cast<std::size_t>(k)];
+    if (b.valid) return;
+    b.valid = true;
+    b.x_m = median[static_cast<std::size_t>(k)];
+    b.slope = d.y_at(k, 1.0);
+    b.y_m = b.slope * b.x_m;
+    b.height_m = 0.0;
+    b.sparse = true;
+  };
   for (int u = 0; u < W;) {
     if (!coherent[static_cast<std::size_t>(u)]) {
       ++u;
       continue;
     }
-    run.assign(1, u);
-    int gap = 0;
+    mark(u);
+    int last = u, members = 1, gap = 0;
     for (int k = u + 1; k < W && gap <= p.run_gap; ++k) {
       const auto kk = static_cast<std::size_t>(k);
-      if (coherent[kk] && std::abs(median[kk] - median[static_cast<std::size_t>(run.back())]) < jump_m) {
-        run.push_back(k);
+      if (coherent[kk] && std::abs(median[kk] - median[static_cast<std::size_t>(last)]) < jump_m) {
+        mark(k);
+        last = k;
+        ++members;
         gap = 0;
       } else {
         ++gap;
       }
     }
-    const int end = run.back();
-    if (static_cast<int>(run.size()) >= p.run_columns) {
-      for (const int k : run) {
-        const auto kk = static_cast<std::size_t>(k);
-        if (columns[kk].valid) continue;
-        ColumnBoundary& b = columns[kk];
-        b.valid = true;
-        b.x_m = median[kk];
-        b.slope = d.y_at(k, 1.0);
-        b.y_m = b.slope * b.x_m;
-        b.height_m = 0.0;
-        b.sparse = true;
+    if (members < p.run_columns) {
+      for (int k = u; k <= last; ++k) {
+        ColumnBoundary& b = columns[static_cast<std::size_t>(k)];
+        if (b.sparse) b = ColumnBoundary{};
       }
     }
-    u = end + 1;
+    u = last + 1;
   }
 }
 

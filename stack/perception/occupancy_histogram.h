@@ -53,7 +53,6 @@ inline bool coherent_returns(std::size_t at_median, std::size_t in_band, const S
          static_cast<double>(at_median) >= p.fraction * static_cast<double>(in_band);
 }
 
-
 struct HistogramParams {
   double floor_height_m{0.10};     // pixels lower than this above the floor are floor
   double ceiling_height_m{1.90};   // and higher than this ceiling, header or lintel
