@@ -160,6 +160,10 @@ void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double f
 
 void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c, double from_m, double depth_m,
                              double front_m) {
+  constexpr double kRevealHeight_m = 1.0;  // a reveal stands floor to header; a flying pixel's column has little at its median
+  constexpr double kRevealDepth_m = 0.5;   // the thickest wall (hard: 0.45 m)
+  constexpr int kRevealColumns = 3;
+  constexpr double kRevealReach_m = 0.10;  // along the door line from its jamb: a stop's depth, a column or two
   const Eigen::Vector2d L = g.left_m;
   const Eigen::Vector2d across = g.right_m - L;
   const double width = across.norm();
@@ -182,8 +186,14 @@ void narrow_to_clear_opening(DoorwayGap& g, const std::vector<ColumnBoundary>& c
       const ColumnBoundary& o = c[static_cast<std::size_t>(k)];
       return o.valid && (Eigen::Vector2d(o.x_m, o.y_m) - Eigen::Vector2d(b.x_m, b.y_m)).norm() < 0.05;
     };
-    if (!near(u - 1) && !near(u + 1)) continue;
     const double t = p.dot(along) / width;
+    // Or it is the reveal seen at a slant from afar: solid, within a wall's thickness past the door
+    // line, a few columns in from a jamb and beside it along the line; its neighbours lie a
+    // column's width apart across and several centimetres apart in depth.
+    const bool reveal = b.height_m >= kRevealHeight_m && s >= from_m && s <= kRevealDepth_m &&
+                        ((u - g.left_column <= kRevealColumns && t * width <= kRevealReach_m) ||
+                         (g.right_column - u <= kRevealColumns && (1.0 - t) * width <= kRevealReach_m));
+    if (!near(u - 1) && !near(u + 1) && !reveal) continue;
     if (t < 0.5 && t > left_t) {
       left_t = t;
       left_col = u;

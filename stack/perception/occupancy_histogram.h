@@ -126,7 +126,9 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& columns, co
 // swung in), or in front of the door line (from front_m to depth_m towards the
 // chair, a leaf swung out), moves the jamb on its side of the middle to the
 // boundary's projection on the door line, and that jamb's column to its column.
-// Shared by both detectors.
+// A surface is two neighbouring columns, or one where it is a jamb's reveal seen at
+// a slant from afar: solid, within a wall's thickness past the line, and within
+// a few columns and 10 cm along the line of the jamb. Shared by both detectors.
 void narrow_to_clear_opening(DoorwayGap& gap, const std::vector<ColumnBoundary>& columns, double from_m,
                              double depth_m, double front_m);
 

@@ -503,6 +503,55 @@ TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
   EXPECT_EQ(g.right_column, 6);
 }
 
+TEST(DoorDetection, AJambsRevealSeenFromAfarNarrowsTheOpeningThoughNoNeighbourSeesItNear) {
+  // negatives_00470 of seed 21: a 0.793 m doorway seen from 3.5 m measured 0.825 m, passable. The
+  // jamb's edge column had lost its returns; the reveal behind it, seen at a slant, stood full height
+  // in one column, 9 cm behind the wall face, with no neighbour within 5 cm (columns 1.8 cm apart).
+  // A door line at x = 3.2 m from y = +0.45 (left, column 0) to -0.45 (right, column 40).
+  std::vector<ColumnBoundary> c(41);
+  const auto at = [&](int u, double x, double y, double height) {
+    c[static_cast<std::size_t>(u)] = {true, x, y, height, y / x};
+  };
+  at(2, 3.29, 0.433, 1.7);    // the left reveal, two columns in: narrows
+  at(39, 3.25, -0.44, 0.6);   // one column in, but little at its depth: a flying pixel's column
+  at(38, 3.40, -0.15, 1.7);   // solid, two columns in, but 0.3 m along the line from the jamb: no reveal
+  at(37, 3.90, -0.43, 1.7);   // solid, beside the jamb, but 0.7 m past the line: deeper than any wall
+  DoorwayGap g;
+  g.left_column = 0;
+  g.right_column = 40;
+  g.left_m = {3.2, 0.45};
+  g.right_m = {3.2, -0.45};
+  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
+  EXPECT_NEAR(g.left_m.y(), 0.433, 1e-9);
+  EXPECT_NEAR(g.left_m.x(), 3.2, 1e-9);
+  EXPECT_EQ(g.left_column, 2);
+  EXPECT_NEAR(g.right_m.y(), -0.45, 1e-9);
+  EXPECT_EQ(g.right_column, 40);
+  // Seen by its neighbour too, the column 0.3 m along is a surface in the passage (a leaf) and narrows.
+  at(37, 3.41, -0.16, 1.7);
+  g.left_column = 0;
+  g.right_column = 40;
+  g.left_m = {3.2, 0.45};
+  g.right_m = {3.2, -0.45};
+  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
+  EXPECT_NEAR(g.right_m.y(), -0.15, 1e-9);
+  EXPECT_EQ(g.right_column, 38);
+}
+
+TEST(DoorDetection, ADoorwayTooNarrowSeenFromAfarIsNotOffered) {
+  // negatives_00470 of seed 21 from its start pose, 3.5 m out, through the chair's LUTs: a 0.793 m
+  // doorway (no leaf) was offered at 0.825 m. Its reveal is now seen to narrow it (the unit test above).
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kNegatives, 21, 470);
+  ASSERT_EQ(s.layout, worlds::Layout::kDoorway);
+  ASSERT_NEAR(s.clear_width_m(), 0.793, 0.001);
+  const Seen seen = look(s, "carmine-1.09", 0, {}, {}, true);
+  EXPECT_FALSE(seen.door.has_value()) << why(seen);
+  ASSERT_FALSE(seen.candidates.empty());
+  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(), [&](const DoorCandidate& c) {
+    return c.rejection == DoorRejection::kTooNarrow && std::abs(c.door.width_m - s.clear_width_m()) < 0.025;
+  })) << why(seen);
+}
+
 TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
   // Left of a jamb at (2, 0.5) in column 20: a wall along y, one boundary per 2 cm, then a jump.
   std::vector<ColumnBoundary> c(21);
