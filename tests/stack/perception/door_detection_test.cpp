@@ -476,6 +476,18 @@ TEST(DoorDetection, ImpassableGapsAndBlockedDoorsAreNotOffered) {
   EXPECT_FALSE(look(corridor).door.has_value());
 }
 
+// A gap between a jamb at (x, +half) in column 0 and one at (x, -half) in column `right`, narrowed
+// by `c` as both detectors narrow theirs.
+DoorwayGap narrowed(const std::vector<ColumnBoundary>& c, int right, double x, double half) {
+  DoorwayGap g;
+  g.left_column = 0;
+  g.right_column = right;
+  g.left_m = {x, half};
+  g.right_m = {x, -half};
+  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
+  return g;
+}
+
 TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
   // A door line at x = 2 m from y = +0.45 (left, column 0) to -0.45 (right, column 10).
   std::vector<ColumnBoundary> c(11);
@@ -489,12 +501,7 @@ TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
   at(7, 1.62, -0.40);
   at(8, 4.0, -0.3);   // the room behind: beyond the passage
   at(9, 4.02, -0.31);
-  DoorwayGap g;
-  g.left_column = 0;
-  g.right_column = 10;
-  g.left_m = {2.0, 0.45};
-  g.right_m = {2.0, -0.45};
-  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
+  const DoorwayGap g = narrowed(c, 10, 2.0, 0.45);
   EXPECT_NEAR(g.left_m.y(), 0.39, 1e-9);
   EXPECT_NEAR(g.left_m.x(), 2.0, 1e-9);
   EXPECT_EQ(g.left_column, 2);
@@ -516,12 +523,7 @@ TEST(DoorDetection, AJambsRevealSeenFromAfarNarrowsTheOpeningThoughNoNeighbourSe
   at(39, 3.25, -0.44, 0.6);   // one column in, but little at its depth: a flying pixel's column
   at(38, 3.40, -0.15, 1.7);   // solid, two columns in, but 0.3 m along the line from the jamb: no reveal
   at(37, 3.90, -0.43, 1.7);   // solid, beside the jamb, but 0.7 m past the line: deeper than any wall
-  DoorwayGap g;
-  g.left_column = 0;
-  g.right_column = 40;
-  g.left_m = {3.2, 0.45};
-  g.right_m = {3.2, -0.45};
-  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
+  DoorwayGap g = narrowed(c, 40, 3.2, 0.45);
   EXPECT_NEAR(g.left_m.y(), 0.433, 1e-9);
   EXPECT_NEAR(g.left_m.x(), 3.2, 1e-9);
   EXPECT_EQ(g.left_column, 2);
@@ -529,11 +531,7 @@ TEST(DoorDetection, AJambsRevealSeenFromAfarNarrowsTheOpeningThoughNoNeighbourSe
   EXPECT_EQ(g.right_column, 40);
   // Seen by its neighbour too, the column 0.3 m along is a surface in the passage (a leaf) and narrows.
   at(37, 3.41, -0.16, 1.7);
-  g.left_column = 0;
-  g.right_column = 40;
-  g.left_m = {3.2, 0.45};
-  g.right_m = {3.2, -0.45};
-  narrow_to_clear_opening(g, c, 0.02, 0.99, 0.05);
+  g = narrowed(c, 40, 3.2, 0.45);
   EXPECT_NEAR(g.right_m.y(), -0.15, 1e-9);
   EXPECT_EQ(g.right_column, 38);
 }
