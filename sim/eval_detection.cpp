@@ -187,8 +187,9 @@ std::vector<PoseResult> evaluate_detection(const std::vector<worlds::Scenario>& 
                           (r.correct && (std::abs(r.width_error_m) > params.picture_error_m || r.centre_error_m > params.picture_error_m ||
                                          std::abs(r.yaw_error_rad) > 5.0 * std::numbers::pi / 180.0));
       if (missed && !params.pictures_dir.empty()) {
-        if (params.detector == Detector::kFeatures) occupancy_histogram(fused, hp, floor_z, columns);
-        draw_pose(s, g, chair, T2, fused, columns, candidates,
+        // The boundaries the detector that ran found: the feature detector's own column surfaces.
+        const std::vector<ColumnBoundary>& drawn = params.detector == Detector::kFeatures ? features.result().columns : columns;
+        draw_pose(s, g, chair, T2, fused, drawn, candidates,
                   params.pictures_dir + "/" + s.name + "_" + std::to_string(frame - 1), r);
       }
       results.push_back(r);

@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "sim/eval_detection.h"
+#include "tests/support/sim_fixtures.h"
+#include "worlds/generator.h"
 
 namespace copilot::sim {
 namespace {
@@ -52,6 +57,49 @@ TEST(EvalDetectionSummary, NothingToFindIsNoRecall) {
   const EvalSummary s = summarize({});
   EXPECT_EQ(s.recall(), 0.0);
   EXPECT_EQ(s.recall_within_width(), 0.0);
+}
+
+// The width and height in a PNG file's header, or {0, 0} if it is none.
+std::array<unsigned, 2> png_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<unsigned char, 24> h{};
+  if (!in.read(reinterpret_cast<char*>(h.data()), h.size())) return {0, 0};
+  const std::array<unsigned char, 8> signature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!std::equal(signature.begin(), signature.end(), h.begin()) || std::string(h.begin() + 12, h.begin() + 16) != "IHDR")
+    return {0, 0};
+  const auto be32 = [&](std::size_t i) {
+    return static_cast<unsigned>(h[i]) << 24 | static_cast<unsigned>(h[i + 1]) << 16 | static_cast<unsigned>(h[i + 2]) << 8 | h[i + 3];
+  };
+  return {be32(16), be32(20)};
+}
+
+TEST(EvalDetection, PicturesEveryPoseAskedForWithEitherDetector) {
+  // picture_error_m < 0: every door found is drawn, as a badly measured one would be.
+  const std::vector<worlds::Scenario> scenes = {worlds::generate_scenario(worlds::Profile::kPaper, 2, 0)};
+  for (const Detector d : {Detector::kHistogram, Detector::kFeatures}) {
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("copilot_eval_pictures_" + std::string(name(d)));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    EvalDetectionParams params;
+    params.detector = d;
+    params.pictures_dir = dir.string();
+    params.picture_error_m = -1.0;
+    const std::vector<PoseResult> results = evaluate_detection(scenes, copilot::testing::test_chair(), params);
+    int drawn = 0;
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      if (!results[k].detected) continue;
+      const std::string stem = (dir / (scenes[0].name + "_" + std::to_string(k))).string();
+      for (const std::string& path : {stem + ".png", stem + "_fused.png"}) {
+        const auto [w, h] = png_size(path);
+        EXPECT_GT(w, 100u) << name(d) << ": " << path;
+        EXPECT_GT(h, 100u) << name(d) << ": " << path;
+      }
+      ++drawn;
+    }
+    EXPECT_GT(drawn, 0) << name(d) << ": no door found to draw";
+    std::filesystem::remove_all(dir);
+  }
 }
 
 }  // namespace
