@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "sim/eval_detection.h"
 #include "tests/support/sim_fixtures.h"
@@ -74,11 +78,12 @@ std::array<unsigned, 2> png_size(const std::string& path) {
 }
 
 TEST(EvalDetection, PicturesEveryPoseAskedForWithEitherDetector) {
-  // picture_error_m < 0: every door found is drawn, as a badly measured one would be.
+  // picture_error_m < 0: every door found is drawn, as a badly measured one would be. (What the
+  // pictures show, the detector's own boundaries, is for the eye.)
   const std::vector<worlds::Scenario> scenes = {worlds::generate_scenario(worlds::Profile::kPaper, 2, 0)};
   for (const Detector d : {Detector::kHistogram, Detector::kFeatures}) {
-    const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("copilot_eval_pictures_" + std::string(name(d)));
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("copilot_eval_pictures_" + std::string(name(d)) + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     EvalDetectionParams params;
@@ -88,7 +93,7 @@ TEST(EvalDetection, PicturesEveryPoseAskedForWithEitherDetector) {
     const std::vector<PoseResult> results = evaluate_detection(scenes, copilot::testing::test_chair(), params);
     int drawn = 0;
     for (std::size_t k = 0; k < results.size(); ++k) {
-      if (!results[k].detected) continue;
+      if (!results[k].correct) continue;  // the right door found: drawn at any error
       const std::string stem = (dir / (scenes[0].name + "_" + std::to_string(k))).string();
       for (const std::string& path : {stem + ".png", stem + "_fused.png"}) {
         const auto [w, h] = png_size(path);

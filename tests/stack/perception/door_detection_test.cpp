@@ -497,6 +497,7 @@ TEST(DoorDetection, ALeafInThePassageNarrowsTheOpeningToItsClearWidth) {
   at(2, 2.6, 0.39);   // a leaf 0.6 m past the line, 6 cm into the opening from the left ...
   at(3, 2.62, 0.39);  // ... seen by two columns
   at(5, 2.1, 0.0);    // a lone column 10 cm past the line (a flying pixel): ignored
+  c[5].height_m = 0.3;  // (little at its depth: no reveal either)
   at(6, 1.6, -0.40);  // a leaf swung towards the chair, 0.4 m in front of the line, 5 cm in from the right
   at(7, 1.62, -0.40);
   at(8, 4.0, -0.3);   // the room behind: beyond the passage
@@ -520,6 +521,8 @@ TEST(DoorDetection, AJambsRevealSeenFromAfarNarrowsTheOpeningThoughNoNeighbourSe
     c[static_cast<std::size_t>(u)] = {true, x, y, height, y / x};
   };
   at(2, 3.29, 0.433, 1.7);    // the left reveal, two columns in: narrows
+  at(5, 3.28, 0.42, 1.7);     // solid, shallow and 3 cm along, but five columns in: no reveal
+  at(1, 3.10, 0.41, 1.7);     // solid, 4 cm along, but in front of the line (a leaf swung out, seen once): no reveal
   at(39, 3.25, -0.44, 0.6);   // one column in, but little at its depth: a flying pixel's column
   at(38, 3.40, -0.15, 1.7);   // solid, two columns in, but 0.3 m along the line from the jamb: no reveal
   at(37, 3.90, -0.43, 1.7);   // solid, beside the jamb, but 0.7 m past the line: deeper than any wall
@@ -529,6 +532,12 @@ TEST(DoorDetection, AJambsRevealSeenFromAfarNarrowsTheOpeningThoughNoNeighbourSe
   EXPECT_EQ(g.left_column, 2);
   EXPECT_NEAR(g.right_m.y(), -0.45, 1e-9);
   EXPECT_EQ(g.right_column, 40);
+  // The right jamb's reveal, solid, one column in: narrows that side the same way.
+  at(39, 3.25, -0.44, 1.7);
+  g = narrowed(c, 40, 3.2, 0.45);
+  EXPECT_NEAR(g.right_m.y(), -0.44, 1e-9);
+  EXPECT_EQ(g.right_column, 39);
+  at(39, 3.25, -0.44, 0.6);
   // Seen by its neighbour too, the column 0.3 m along is a surface in the passage (a leaf) and narrows.
   at(37, 3.41, -0.16, 1.7);
   g = narrowed(c, 40, 3.2, 0.45);
