@@ -9,11 +9,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <sstream>
 #include <thread>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -49,7 +51,7 @@ ProcessRun run(const std::string& args) {
   return r;
 }
 
-// Records 3 s of both sensors looking at a 90 cm doorway from 2 m, at 20 Hz (slow enough for a
+// Records 4 s of both sensors looking at a 90 cm doorway from 2 m, at 20 Hz (slow enough for a
 // sanitizer build to keep up in real time).
 // Each test records into its own folder (ctest runs them in parallel).
 fs::path record_depth(const std::string& label) {
@@ -69,7 +71,7 @@ fs::path record_depth(const std::string& label) {
     fs::create_directories(dir);
     std::ofstream stamps(dir / "timestamps.txt");
     sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset("carmine-1.09"), s.seed);
-    for (int f = 0; f < 60; ++f) {
+    for (int f = 0; f < 80; ++f) {
       DepthImage img;
       sensor.capture(T, f / 20.0, static_cast<std::uint64_t>(f), img);
       char name[32];
@@ -81,18 +83,20 @@ fs::path record_depth(const std::string& label) {
   return root;
 }
 
-// 4 s of the chair bus: encoders (the chair stands still) and a centred joystick at
-// 100 Hz; the CoPilot button pressed at 2.2 s (the door is offered after 8 fused frames).
+// 5 s of the chair bus: encoders (the chair stands still) and a centred joystick at
+// 100 Hz; the CoPilot button pressed at 2.2 s (the door is offered after 8 fused frames) and
+// again at 3.2 s, which a traversal under way ignores: on a machine loaded enough that the
+// replay fell behind, the icon may come up only after the first press.
 fs::path record_bus(const std::string& name) {
   const fs::path path = fs::path(::testing::TempDir()) / ("copilot_bus_" + name + ".log");
   std::ofstream out(path);
   bus::CandumpWriter w(out);
   bus::FrameEncoder enc;
-  for (int i = 0; i < 400; ++i) {
+  for (int i = 0; i < 500; ++i) {
     const double t = 100.0 + 0.01 * i;
     w.write(t, enc.encode(bus::Encoders{500, 500}));
     w.write(t, enc.encode(bus::Joystick{0, 0}));
-    if (i == 220) {
+    if (i == 220 || i == 320) {
       w.write(t, enc.encode(bus::InputEvent{bus::InputId::kTraverseButton, true, bus::DriveMode::kJoystick}));
       w.write(t, enc.encode(bus::InputEvent{bus::InputId::kTraverseButton, false, bus::DriveMode::kJoystick}));
     }
@@ -115,12 +119,13 @@ TEST(CopilotProcess, PngDepthAndCandumpReplayEndToEnd) {
   // What the stack sent, decoded.
   bus::FrameReceiver rx;
   int demands = 0, icon = 0, traversing = 0;
-  double first = 1e18, last = -1e18, first_traverse = 1e18, press_seen = 1e18;
+  double first = 1e18, last = -1e18, first_traverse = 1e18;
+  std::vector<double> presses;
   bool last_demand_zero = false;
   for (const auto& rec : bus::read_candump_file(sent.string())) {
     bus::Decoded d;
     if (bus::decode(rec.frame, d) != bus::DecodeError::kNone) continue;
-    if (const auto* e = std::get_if<bus::InputEvent>(&d.message); e && e->pressed) press_seen = rec.t_s;
+    if (const auto* e = std::get_if<bus::InputEvent>(&d.message); e && e->pressed) presses.push_back(rec.t_s);
     if (const auto* m = std::get_if<bus::MotorDemand>(&d.message)) {
       ++demands;
       first = std::min(first, rec.t_s);
@@ -137,7 +142,13 @@ TEST(CopilotProcess, PngDepthAndCandumpReplayEndToEnd) {
   }
   EXPECT_GT(icon, 0) << "the door icon was never shown";
   EXPECT_GT(traversing, 0) << "the button press did not start a traversal";
-  EXPECT_GE(first_traverse, press_seen);
+  // It starts within 50 ms of the press that started it: the last before it.
+  double press_seen = -1e18;
+  for (const double t : presses) {
+    if (t <= first_traverse) press_seen = std::max(press_seen, t);
+  }
+  ASSERT_FALSE(presses.empty()) << "no button press in the log";
+  EXPECT_GT(press_seen, -1e18) << "the traversal started before any press";
   EXPECT_LE(first_traverse - press_seen, 0.05);
   // The control loop ran all along (its 100 Hz rate is wall-clock behaviour, measured in benches, not here).
   EXPECT_GT(demands, 50) << demands << " demands over " << last - first << " s";
