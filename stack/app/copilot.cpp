@@ -135,7 +135,7 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
   sensors_t_ = t_s;
 
   const double floor_z = -fused_.origin_vehicle_m.z();
-  occupancy_histogram(fused_, config_.histogram, floor_z, columns_);
+  occupancy_histogram(fused_, config_.histogram, floor_z, columns_, histogram_scratch_);
   const auto door = nearest_door(validate_doors(find_gaps(columns_, config_.histogram), fused_, config_.validation, floor_z));
   status_.last_detection = door;
   const auto T = odometry_.pose();

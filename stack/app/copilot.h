@@ -107,6 +107,7 @@ class Copilot {
   WarpFuse fuse_;
   FusedDepth fused_;
   std::vector<ColumnBoundary> columns_;
+  HistogramScratch histogram_scratch_;
   ObstacleScan scan_;
   DoorTracker tracker_;
   RollingCostmap costmap_;

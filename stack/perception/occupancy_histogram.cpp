@@ -108,14 +108,24 @@ void load(ParamReader& r, HistogramParams& p) {
 
 void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double floor_z_F,
                          std::vector<ColumnBoundary>& out) {
+  HistogramScratch scratch;
+  occupancy_histogram(d, p, floor_z_F, out, scratch);
+}
+
+void occupancy_histogram(const FusedDepth& d, const HistogramParams& p, double floor_z_F,
+                         std::vector<ColumnBoundary>& out, HistogramScratch& scratch) {
   out.assign(static_cast<std::size_t>(d.width), ColumnBoundary{});
   const int W = d.width, H = d.height;
-  std::vector<float> column(static_cast<std::size_t>(H));
-  const std::vector<float> rise = d.rise_per_row();  // a division per row, not per pixel
+  std::vector<float>& column = scratch.column;
+  column.resize(static_cast<std::size_t>(H));
+  const std::vector<float>& rise = scratch.rise;  // a division per row, not per pixel
+  d.rise_per_row(scratch.rise);
   const auto max_range = static_cast<float>(p.max_range_m);
   const auto band_lo = static_cast<float>(floor_z_F + p.floor_height_m), band_hi = static_cast<float>(floor_z_F + p.ceiling_height_m);
-  std::vector<float> medians(static_cast<std::size_t>(W), 0.0f);
-  std::vector<bool> coherent(static_cast<std::size_t>(W), false);
+  std::vector<float>& medians = scratch.median;
+  medians.assign(static_cast<std::size_t>(W), 0.0f);
+  std::vector<bool>& coherent = scratch.coherent;
+  coherent.assign(static_cast<std::size_t>(W), false);
   for (int u = 0; u < W; ++u) {
     const float* __restrict x_col = d.x_m.data() + u;
     float* __restrict const kept = column.data();

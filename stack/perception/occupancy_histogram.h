@@ -90,7 +90,19 @@ struct ColumnBoundary {
 void add_sparse_runs(const FusedDepth& depth, const std::vector<float>& median, const std::vector<bool>& coherent,
                      double jump_m, const SparseSurfaceParams& params, std::vector<ColumnBoundary>& columns);
 
+// The per-frame buffers of occupancy_histogram(), kept by a caller that runs it every frame: no
+// allocation once warm.
+struct HistogramScratch {
+  std::vector<float> column;    // one column's in-band depths
+  std::vector<float> rise;      // FusedDepth::rise_per_row()
+  std::vector<float> median;    // per column short of a boundary's height: its median depth
+  std::vector<bool> coherent;   // ... and whether its returns are coherent (SparseSurfaceParams)
+};
+
 // Per column (u = 0 .. width-1). floor_z_F: the floor's height in F (F's origin height, negated).
+void occupancy_histogram(const FusedDepth& depth, const HistogramParams& params, double floor_z_F,
+                         std::vector<ColumnBoundary>& out, HistogramScratch& scratch);
+// The same with buffers of its own (allocated per call).
 void occupancy_histogram(const FusedDepth& depth, const HistogramParams& params, double floor_z_F,
                          std::vector<ColumnBoundary>& out);
 

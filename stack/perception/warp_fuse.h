@@ -60,9 +60,14 @@ struct FusedDepth {
   double z_at(int v, double x) const { return -(v - cy_px) / fy_px * x; }
   // Per row, the vertical F coordinate per metre of forward distance: z_at(v, x) = rise[v] x.
   std::vector<float> rise_per_row() const {
-    std::vector<float> rise(static_cast<std::size_t>(height));
-    for (int v = 0; v < height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(z_at(v, 1.0));
+    std::vector<float> rise;
+    rise_per_row(rise);
     return rise;
+  }
+  // The same into `rise` (no allocation once it holds a row per row).
+  void rise_per_row(std::vector<float>& rise) const {
+    rise.resize(static_cast<std::size_t>(height));
+    for (int v = 0; v < height; ++v) rise[static_cast<std::size_t>(v)] = static_cast<float>(z_at(v, 1.0));
   }
   // The pixel column through lateral offset y at forward distance x (may be off the image).
   double column_of(double x, double y) const { return cx_px - fx_px * y / x; }

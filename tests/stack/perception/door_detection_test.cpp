@@ -559,6 +559,31 @@ TEST(DoorDetection, ADoorwayTooNarrowSeenFromAfarIsNotOffered) {
   })) << why(seen);
 }
 
+TEST(DoorDetection, HistogramBuffersKeptBetweenFramesCarryNothingOver) {
+  // The stack keeps occupancy_histogram()'s buffers between frames: a frame gives the same
+  // boundaries after another frame as with fresh buffers. A leaf seen along its length (sparse
+  // boundaries, from the per-column medians) after a corridor mouth.
+  const Seen first = look(approached(worlds::generate_scenario(worlds::Profile::kNegatives, 13, 114), 0.45), "carmine-1.09", 2);
+  const Seen second = look(approached(worlds::generate_scenario(worlds::Profile::kPaper, 11, 4), 0.7), "carmine-1.09", 1);
+  const double floor_first = -first.fused.origin_vehicle_m.z(), floor_second = -second.fused.origin_vehicle_m.z();
+  HistogramScratch scratch;
+  std::vector<ColumnBoundary> kept, fresh;
+  occupancy_histogram(first.fused, HistogramParams{}, floor_first, kept, scratch);
+  occupancy_histogram(second.fused, HistogramParams{}, floor_second, kept, scratch);
+  occupancy_histogram(second.fused, HistogramParams{}, floor_second, fresh);
+  ASSERT_EQ(kept.size(), fresh.size());
+  int valid = 0, sparse = 0;
+  for (std::size_t u = 0; u < fresh.size(); ++u) {
+    EXPECT_EQ(kept[u].valid, fresh[u].valid) << "column " << u;
+    EXPECT_EQ(kept[u].sparse, fresh[u].sparse) << "column " << u;
+    EXPECT_EQ(kept[u].x_m, fresh[u].x_m) << "column " << u;
+    valid += fresh[u].valid ? 1 : 0;
+    sparse += fresh[u].sparse ? 1 : 0;
+  }
+  EXPECT_GT(valid, 20);
+  EXPECT_GT(sparse, 0) << "no sparse boundary: the medians kept between frames go untested";
+}
+
 TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
   // Left of a jamb at (2, 0.5) in column 20: a wall along y, one boundary per 2 cm, then a jump.
   std::vector<ColumnBoundary> c(21);
