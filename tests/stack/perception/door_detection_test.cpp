@@ -606,5 +606,20 @@ TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
   EXPECT_FALSE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25).isZero());
 }
 
+TEST(DoorDetection, AJambWhereTheTwoSensorsViewsMeetIsNoFurniture) {
+  // paper_00434 of seed 41 from its start pose, 1.8 m out, through the chair's LUTs: the left jamb
+  // stood near the middle of I_D, where the wall's own pixels above 0.7-1.1 m were missing and the
+  // right sensor's look through the opening filled them, so the jamb was judged a low one.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 41, 434);
+  ASSERT_EQ(s.layout, worlds::Layout::kDoorway);
+  const Seen seen = look(s, "carmine-1.09", 0, {}, {}, true);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_GT(centre.x(), -0.05);  // on the door line, within the wall's thickness
+  EXPECT_LT(centre.x(), s.wall.thickness_m);
+  EXPECT_NEAR(centre.y(), 0.0, 0.05);
+}
+
 }  // namespace
 }  // namespace copilot

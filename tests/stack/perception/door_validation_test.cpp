@@ -175,5 +175,38 @@ TEST(DoorValidation, FurnitureWithTheWallSeenAboveItIsNoJamb) {
   EXPECT_EQ(scene(0.9, 2.9f, 6), DoorRejection::kLowJamb);  // 3 of 5
 }
 
+TEST(DoorValidation, TheRoomSeenThroughTheOpeningAboveAJambIsNoSignOfFurniture) {
+  // paper_00434 of seed 41: a wall's edge near the middle of I_D, where the two sensors' views
+  // meet. Where the wall's own pixels were missing there, the right sensor's look through the
+  // opening at the room filled F's pixels above 1 m, as if the wall ended there like a cabinet.
+  // Sensors 0.27 m either side of F; the left jamb 2 m out in column 160, the right in 260.
+  const auto scene = [](int seen_by, bool sensors_known) {
+    Scene s;
+    s.fused.sensor_origins_vehicle_m = {{0.0, 0.27, 0.0}, {0.0, -0.27, 0.0}};
+    if (sensors_known) s.fused.sensor.assign(s.fused.x_m.size(), 0);
+    s.gap.left_column = 160;
+    s.gap.right_column = 260;
+    s.gap.left_m = {2.0, s.fused.y_at(160, 2.0)};
+    s.gap.right_m = {2.0, s.fused.y_at(260, 2.0)};
+    s.gap.left_wall_dir = {0.0, 1.0};
+    for (int v = 0; v < s.fused.height; ++v) {
+      const bool low = s.fused.z_at(v, 2.0) + 1.2 <= 1.0;
+      for (int u = 140; u <= 160; ++u) {  // the wall left of the opening, up to 1 m; the room 3 m out above
+        const std::size_t i = static_cast<std::size_t>(v * s.fused.width + u);
+        s.fused.x_m[i] = low ? 2.0f : 3.0f;
+        if (sensors_known && !low) s.fused.sensor[i] = static_cast<std::uint8_t>(seen_by);
+      }
+      for (int u = 260; u <= 280; ++u) s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + u)] = 2.0f;
+    }
+    return s.validate();
+  };
+  // The right sensor's rays to those pixels cross the jamb's depth inside the opening: no evidence.
+  EXPECT_EQ(scene(1, true), DoorRejection::kNone);
+  // The left sensor's pass the jamb's outer side: the room is seen above something low.
+  EXPECT_EQ(scene(0, true), DoorRejection::kLowJamb);
+  // Which sensor saw them unknown: F's own rays, outside the jamb.
+  EXPECT_EQ(scene(1, false), DoorRejection::kLowJamb);
+}
+
 }  // namespace
 }  // namespace copilot
