@@ -606,6 +606,47 @@ TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
   EXPECT_FALSE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25).isZero());
 }
 
+TEST(DoorDetection, ALoneLookPastAJambDoesNotEndTheWallBesideIt) {
+  // The wall of the test above, with one column in it showing the room 1.5 m behind: where the
+  // wall's own pixels are missing in F, a sensor beside F sees past the jamb into the room.
+  std::vector<ColumnBoundary> c(21);
+  const auto at = [&](int u, double x, double y) { c[static_cast<std::size_t>(u)] = {true, x, y, 1.0, y / x}; };
+  const auto wall = [&] {
+    for (int k = 1; k <= 14; ++k) at(20 - k, 2.0, 0.5 + 0.02 * k);
+  };
+  wall();
+  at(17, 3.5, 1.8);  // the third boundary out
+  int end = -2;
+  const Eigen::Vector2d dir = wall_direction(c, 20, -1, {2.0, 0.5}, 0.25, &end);
+  EXPECT_NEAR(dir.y(), 1.0, 1e-9);
+  EXPECT_EQ(end, 8);
+  // Two in a row end it: two boundaries along the wall, no direction.
+  at(16, 3.5, 1.75);
+  EXPECT_TRUE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25).isZero());
+  // So does one next to the jamb, before two boundaries along the wall.
+  wall();
+  at(18, 3.5, 1.85);
+  EXPECT_TRUE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25, &end).isZero());
+  EXPECT_EQ(end, 19);
+}
+
+TEST(DoorDetection, ALoneLookPastAJambsRevealDoesNotHideTheWallBesideIt) {
+  // paper_00180 of seed 31, 1.3 m out and 30 deg off the door's normal, through the chair's LUTs:
+  // the left jamb's reveal (a 0.16 m wall) seen at a slant, and one column at its far corner showing
+  // the room behind. The walk from the jamb along the boundaries ended there, the door line was
+  // never fitted, and the opening was refused for want of a wall beside it.
+  const worlds::Scenario s = approached(worlds::generate_scenario(worlds::Profile::kPaper, 31, 180), 0.7);
+  const Seen seen = look(s, "carmine-1.09", 1, {}, {}, true);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.03);
+  // paper_00108 of seed 21, 1.8 m out: next to the left jamb, a stop seen between two such looks.
+  // The opening starts at the stop, not at the wall face past the second look (1.1 cm wider).
+  const worlds::Scenario stop = approached(worlds::generate_scenario(worlds::Profile::kPaper, 21, 108), 0.7);
+  const Seen at_stop = look(stop, "carmine-1.09", 1, {}, {}, true);
+  ASSERT_TRUE(at_stop.door.has_value()) << why(at_stop);
+  EXPECT_NEAR(at_stop.door->width_m, stop.clear_width_m(), 0.005);
+}
+
 TEST(DoorDetection, AJambWhereTheTwoSensorsViewsMeetIsNoFurniture) {
   // paper_00434 of seed 41 from its start pose, 1.8 m out, through the chair's LUTs: the left jamb
   // stood near the middle of I_D, where the wall's own pixels above 0.7-1.1 m were missing and the
