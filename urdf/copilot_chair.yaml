@@ -14,6 +14,7 @@ sensors:
     hfov_deg: 57.5                # along the image rows (native landscape); vertical once rolled
     vfov_deg: 45.0
     baseline_m: 0.075             # projector to IR camera
+    border_px: 12                 # no depth this close to the image's edges (the measured unit)
     rate_hz: 30.0
     min_range_m: 0.35
     max_range_m: 4.0
@@ -25,6 +26,7 @@ sensors:
     hfov_deg: 57.5
     vfov_deg: 45.0
     baseline_m: 0.075
+    border_px: 12
     rate_hz: 30.0
     min_range_m: 0.35
     max_range_m: 4.0

@@ -1,5 +1,6 @@
 #include "stack/core/depth_intrinsics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,6 +12,15 @@ std::optional<Eigen::Vector2d> DepthIntrinsics::project(const Eigen::Vector3d& p
   if (p.z() <= 0.0) return std::nullopt;
   const Eigen::Vector2d uv(fx_px * p.x() / p.z() + cx_px, fy_px * p.y() / p.z() + cy_px);
   if (uv.x() < -0.5 || uv.y() < -0.5 || uv.x() > width_px - 0.5 || uv.y() > height_px - 0.5) return std::nullopt;
+  return uv;
+}
+
+std::optional<Eigen::Vector2d> DepthIntrinsics::project_inside_border(const Eigen::Vector3d& p, double margin_px) const {
+  const auto uv = project(p);
+  const double b = border_px + margin_px;
+  if (!uv || uv->x() < b - 0.5 || uv->y() < b - 0.5 || uv->x() > width_px - b - 0.5 || uv->y() > height_px - b - 0.5) {
+    return std::nullopt;
+  }
   return uv;
 }
 
@@ -30,6 +40,7 @@ void load(ParamReader& r, DepthIntrinsics& p) {
   const bool has_cx = r.field("cx_px", p.cx_px);
   const bool has_cy = r.field("cy_px", p.cy_px);
   r.field("baseline_m", p.baseline_m);
+  r.field("border_px", p.border_px);
   r.field("rate_hz", p.rate_hz);
   r.field("min_range_m", p.min_range_m);
   r.field("max_range_m", p.max_range_m);
@@ -39,6 +50,8 @@ void load(ParamReader& r, DepthIntrinsics& p) {
   r.ensure(p.hfov_deg > 1.0 && p.hfov_deg < 170.0, "hfov_deg", "must be in (1, 170) degrees");
   r.ensure(p.vfov_deg > 1.0 && p.vfov_deg < 170.0, "vfov_deg", "must be in (1, 170) degrees");
   r.ensure(p.baseline_m > 0.0, "baseline_m", "must be positive");
+  r.ensure(p.border_px >= 0 && 4 * p.border_px < std::min(p.width_px, p.height_px), "border_px",
+           "must be in 0 .. a quarter of the image's smaller side");
   r.ensure(p.rate_hz > 0.0, "rate_hz", "must be positive");
   r.ensure(p.min_range_m > 0.0 && p.min_range_m < p.max_range_m, "max_range_m",
            "must exceed min_range_m, which must be positive");

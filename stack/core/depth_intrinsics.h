@@ -22,6 +22,7 @@ struct DepthIntrinsics {
   double cx_px{0.0};          // principal point; the image centre unless given
   double cy_px{0.0};
   double baseline_m{0.075};   // projector to camera baseline
+  int border_px{12};          // no return within this many pixels of the image's edges (the measured unit's)
   double rate_hz{30.0};       // frame rate
   double min_range_m{0.35};   // nearest return
   double max_range_m{4.0};    // farthest return
@@ -29,6 +30,9 @@ struct DepthIntrinsics {
   // Projects a point in the optical frame (z forward) to pixel coordinates;
   // nullopt if it is behind the camera or outside the image.
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_sensor_m) const;
+  // The same, nullopt also within border_px (plus margin_px) of the image's edges, where the unit
+  // returns nothing.
+  std::optional<Eigen::Vector2d> project_inside_border(const Eigen::Vector3d& p_sensor_m, double margin_px = 0.0) const;
   // The ray through pixel (u, v), scaled so that its z is 1.
   Eigen::Vector3d unproject(double u_px, double v_px) const;
 };

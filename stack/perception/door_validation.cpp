@@ -183,26 +183,23 @@ bool view_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationPar
 // Furniture is not a doorway: a wall's edge rises past the top of the view, so above a jamb's
 // highest pixel nothing is seen behind it. A chair's back or a file cabinet standing in front of a
 // wall ends at its top, and the wall shows above it, farther. Low where most of the columns just
-// outside the opening show that. What is seen behind counts only where the sensor that saw it
-// looked past the jamb's outer side: a sensor beside F sees through the opening what F's ray
-// would meet on the wall, and where the wall's own pixel is missing (between the two sensors'
-// views, say) that look through the opening fills it.
+// outside the opening show that. What is seen behind counts only where some sensor would have
+// returned the jamb's surface, had it been there: a sensor beside F sees past the jamb what F's ray
+// would meet on the wall, and where no sensor returns the wall (in the border of a sensor's image
+// where the unit returns nothing, where the two views meet) that look past the jamb fills F's pixel.
 bool low_jamb(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p, double floor_z_F) {
-  const bool have_sensors = d.sensor.size() == d.x_m.size();
-  // Where the ray from the sensor that saw pixel (u, v) at forward distance x crosses the jamb's
-  // depth, laterally (F frame); F's own ray where the pixel's sensor is unknown.
-  const auto crossing_y = [&](int u, int v, double x, double jamb_x) {
-    const double y = d.y_at(u, x);
-    const std::size_t k = have_sensors ? d.sensor[static_cast<std::size_t>(v * d.width + u)] : d.sensor_origins_vehicle_m.size();
-    if (k >= d.sensor_origins_vehicle_m.size()) return d.y_at(u, jamb_x);
-    const Eigen::Vector3d o = d.sensor_origins_vehicle_m[k] - d.origin_vehicle_m;
-    return o.y() + (jamb_x - o.x()) / (x - o.x()) * (y - o.y());
+  // Clear of a sensor's border by this much more: its edge is ragged, and I_D places every other
+  // pixel of a sensor's, so near that edge F's pixels are filled from the other sensor's looks too.
+  constexpr double kBorderMargin_px = 8.0;
+  const auto returned_at = [&](int u, int v, double jamb_x) {
+    if (d.sensor_views.empty()) return true;  // no sensor known: F's own ray
+    const Eigen::Vector3d q = d.origin_vehicle_m + Eigen::Vector3d(jamb_x, d.y_at(u, jamb_x), d.z_at(v, jamb_x));
+    return std::any_of(d.sensor_views.begin(), d.sensor_views.end(),
+                       [&](const SensorView& s) { return s.returns(q, kBorderMargin_px); });
   };
   // One column: 1 low, 0 not, -1 no verdict (too little at the jamb's depth above the floor: the
-  // column looks through the opening, or between the sensors' views). `outward`: +1 where the
-  // wall beside the jamb lies at larger y (the left jamb), -1 at smaller.
-  const auto low_column = [&](int u, const Eigen::Vector2d& jamb, double outward) {
-    const double jamb_x = jamb.x();
+  // column looks through the opening, or between the sensors' views).
+  const auto low_column = [&](int u, double jamb_x) {
     int top = -1, at_jamb = 0;  // the highest row at the jamb's depth, above the floor band
     for (int v = 0; v < d.height; ++v) {
       const float x = d.at(u, v);
@@ -214,25 +211,23 @@ bool low_jamb(const DoorwayGap& g, const FusedDepth& d, const DoorValidationPara
     if (d.z_at(top, jamb_x) - floor_z_F >= p.low_jamb_max_height_m) return 0;
     int behind = 0;
     for (int v = 0; v < top; ++v) {
-      const float x = d.at(u, v);
-      if (x < jamb_x + p.low_jamb_behind_m) continue;
-      behind += outward * (crossing_y(u, v, x, jamb_x) - jamb.y()) >= 0.0 ? 1 : 0;
+      behind += d.at(u, v) >= jamb_x + p.low_jamb_behind_m && returned_at(u, v, jamb_x) ? 1 : 0;
     }
     return behind >= p.low_jamb_rows ? 1 : 0;
   };
-  const auto low_side = [&](int first, int step, const Eigen::Vector2d& jamb, double outward) {
+  const auto low_side = [&](int first, int step, double jamb_x) {
     int low = 0, judged = 0;
     for (int k = 0; k < p.low_jamb_columns; ++k) {
       const int u = first + step * (p.low_jamb_skip_columns + k);
       if (u < 0 || u >= d.width) break;
-      const int verdict = low_column(u, jamb, outward);
+      const int verdict = low_column(u, jamb_x);
       if (verdict < 0) continue;
       ++judged;
       low += verdict;
     }
     return judged > 0 && 2 * low > judged;
   };
-  return low_side(g.left_column, -1, g.left_m, 1.0) || low_side(g.right_column, 1, g.right_m, -1.0);
+  return low_side(g.left_column, -1, g.left_m.x()) || low_side(g.right_column, 1, g.right_m.x());
 }
 
 // One ray-traced column of an opening: did something stand in the passage, and

@@ -39,6 +39,12 @@ struct SensorView {
     const Eigen::Vector3d q = T_sensor_vehicle * p_vehicle_m;
     return q.z() > pinhole.min_range_m && pinhole.project(q).has_value();
   }
+  // Seen and returned: also not within the border of the sensor's image where the unit returns
+  // nothing (pinhole.border_px), nor margin_px more.
+  bool returns(const Eigen::Vector3d& p_vehicle_m, double margin_px = 0.0) const {
+    const Eigen::Vector3d q = T_sensor_vehicle * p_vehicle_m;
+    return q.z() > pinhole.min_range_m && pinhole.project_inside_border(q, margin_px).has_value();
+  }
 };
 
 // I_D: forward distance along F's x (m) per pixel, 0 where nothing was seen.

@@ -272,6 +272,10 @@ TEST_F(ChairModelErrors, YamlUnknownAndMissingKeys) {
   EXPECT_NE(missing.find("drive.encoder_ticks_per_rev: missing required key"), std::string::npos) << missing;
   const std::string range = model_error(urdf, edit(yaml, "    width_px: 640", "    width_px: -640"));
   EXPECT_NE(range.find("sensors.left_depth_optical.width_px: must be in 1..4096"), std::string::npos) << range;
+  const std::string border = model_error(urdf, edit(yaml, "    border_px: 12 ", "    border_px: 130 "));
+  EXPECT_NE(border.find("sensors.left_depth_optical.border_px: must be in 0 .. a quarter of the image's smaller side"),
+            std::string::npos)
+      << border;
 }
 
 TEST(ChairModel, MissingFilesAreNamed) {

@@ -606,6 +606,20 @@ TEST(DoorDetection, AWallRunIsManyBoundariesAlongIt) {
   EXPECT_FALSE(wall_direction(c, 20, -1, {2.0, 0.5}, 0.25).isZero());
 }
 
+TEST(DoorDetection, AChairsBackWithTheWallAboveItIsNoJambWhereOneSensorSeesIt) {
+  // paper_00203 of seed 3, as the closed loop saw it 0.4 s in: an office chair and a file cabinet
+  // 1.2 m apart in front of the wall, right of the door. Only the right sensor sees the chair, and
+  // its looks at the wall above the chair's back pass beside the back, not over it; counting only
+  // looks that passed the jamb's outer side took all the evidence away, and the gap was offered.
+  worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 203);
+  s.chair = {-2.6545, -0.9713, -25.5};
+  const Seen seen = look(s, "carmine-1.09", 2, {}, {}, true);
+  ASSERT_FALSE(seen.door.has_value()) << why(seen);
+  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(), [](const DoorCandidate& c) {
+    return c.rejection == DoorRejection::kLowJamb && std::abs(c.door.width_m - 1.18) < 0.03;
+  })) << why(seen);
+}
+
 TEST(DoorDetection, ALoneLookPastAJambDoesNotEndTheWallBesideIt) {
   // The wall of the test above, with one column in it showing the room 1.5 m behind: where the
   // wall's own pixels are missing in F, a sensor beside F sees past the jamb into the room.

@@ -175,37 +175,49 @@ TEST(DoorValidation, FurnitureWithTheWallSeenAboveItIsNoJamb) {
   EXPECT_EQ(scene(0.9, 2.9f, 6), DoorRejection::kLowJamb);  // 3 of 5
 }
 
-TEST(DoorValidation, TheRoomSeenThroughTheOpeningAboveAJambIsNoSignOfFurniture) {
-  // paper_00434 of seed 41: a wall's edge near the middle of I_D, where the two sensors' views
-  // meet. Where the wall's own pixels were missing there, the right sensor's look through the
-  // opening at the room filled F's pixels above 1 m, as if the wall ended there like a cabinet.
-  // Sensors 0.27 m either side of F; the left jamb 2 m out in column 160, the right in 260.
-  const auto scene = [](int seen_by, bool sensors_known) {
+TEST(DoorValidation, TheRoomSeenAboveAJambCountsOnlyWhereASensorWouldHaveReturnedTheJamb) {
+  // paper_00434 of seed 41: a wall's edge near the middle of I_D, where the two sensors' views meet.
+  // The wall's own pixels above 0.7-1.1 m lay in the border of both sensors' images, where a unit
+  // returns nothing, and the other sensor's look past the jamb at the room filled F's pixels there,
+  // as if the wall ended like a cabinet's top. The left jamb's columns and 20 beyond it: the wall up
+  // to 1 m, the room 3 m out above. One sensor at F, looking along x, its image shifted up or down.
+  const auto scene = [](bool with_sensor, double sensor_cy_px, int border_px) {
     Scene s;
-    s.fused.sensor_origins_vehicle_m = {{0.0, 0.27, 0.0}, {0.0, -0.27, 0.0}};
-    if (sensors_known) s.fused.sensor.assign(s.fused.x_m.size(), 0);
-    s.gap.left_column = 160;
-    s.gap.right_column = 260;
-    s.gap.left_m = {2.0, s.fused.y_at(160, 2.0)};
-    s.gap.right_m = {2.0, s.fused.y_at(260, 2.0)};
     s.gap.left_wall_dir = {0.0, 1.0};
     for (int v = 0; v < s.fused.height; ++v) {
       const bool low = s.fused.z_at(v, 2.0) + 1.2 <= 1.0;
-      for (int u = 140; u <= 160; ++u) {  // the wall left of the opening, up to 1 m; the room 3 m out above
-        const std::size_t i = static_cast<std::size_t>(v * s.fused.width + u);
-        s.fused.x_m[i] = low ? 2.0f : 3.0f;
-        if (sensors_known && !low) s.fused.sensor[i] = static_cast<std::uint8_t>(seen_by);
+      for (int u = s.gap.left_column - 20; u <= s.gap.left_column; ++u) {
+        s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + u)] = low ? 2.0f : 3.0f;
       }
-      for (int u = 260; u <= 280; ++u) s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + u)] = 2.0f;
+      for (int u = s.gap.right_column; u <= s.gap.right_column + 20; ++u) {
+        s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + u)] = 2.0f;  // a wall past the top of the view
+      }
+    }
+    if (with_sensor) {
+      Eigen::Matrix3d R;  // vehicle to optical frame: x right, y down, z forward
+      R << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+      SensorView view{Transform3<frame::Sensor, frame::Vehicle>(R, Eigen::Vector3d::Zero()), {}};
+      view.pinhole.width_px = s.fused.width;
+      view.pinhole.height_px = s.fused.height;
+      view.pinhole.fx_px = s.fused.fx_px;
+      view.pinhole.fy_px = s.fused.fy_px;
+      view.pinhole.cx_px = s.fused.cx_px;
+      view.pinhole.cy_px = sensor_cy_px;
+      view.pinhole.border_px = border_px;
+      s.fused.sensor_views.push_back(view);
     }
     return s.validate();
   };
-  // The right sensor's rays to those pixels cross the jamb's depth inside the opening: no evidence.
-  EXPECT_EQ(scene(1, true), DoorRejection::kNone);
-  // The left sensor's pass the jamb's outer side: the room is seen above something low.
-  EXPECT_EQ(scene(0, true), DoorRejection::kLowJamb);
-  // Which sensor saw them unknown: F's own rays, outside the jamb.
-  EXPECT_EQ(scene(1, false), DoorRejection::kLowJamb);
+  // No sensor known (F's own rays), or one whose image holds the jamb's depth above 1 m: had a
+  // jamb stood there it would have been returned, so the room is seen above something low.
+  EXPECT_EQ(scene(false, 0.0, 12), DoorRejection::kLowJamb);
+  EXPECT_EQ(scene(true, 119.5, 12), DoorRejection::kLowJamb);
+  // Those points in the top 20 rows of the sensor's image (its 12 px border and 8 more), or above
+  // it: nothing would have been returned there, so the room seen is no evidence.
+  EXPECT_EQ(scene(true, 3.5, 12), DoorRejection::kNone);
+  EXPECT_EQ(scene(true, -30.0, 12), DoorRejection::kNone);
+  // With no border, the 12 rows past the margin count again.
+  EXPECT_EQ(scene(true, 3.5, 0), DoorRejection::kLowJamb);
 }
 
 }  // namespace
