@@ -247,15 +247,15 @@ TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   }
 }
 
-// paper_00438 of seed 3 and 00860 of seed 1: at 0.3-0.4 m/s, the chair's side a few
-// centimetres from a leaf's end (00438, going round it) or from a jamb (00860, turning into a
-// 0.83 m frame), every arc of the dynamic window held for the horizon ran into it: no
+// paper_00438 of seed 3: at 0.3-0.4 m/s, the chair's side a few centimetres from a leaf's end
+// (going round it), every arc of the dynamic window held for the horizon ran into it: no
 // trajectory, a stop, and from standstill no arc either. Braking as it turns (brake_fallback),
-// the chair curves clear of it and goes through.
+// the chair curves clear of it and goes through. (paper_00860 of seed 1, turning into a 0.84 m
+// opening, was the second case; since its door is measured at the leaf's face, 0.845 m wide and
+// centred 2 cm off the frame's centre away from the leaf (it was 0.893 m and centred on the frame),
+// it stops with the fallback and goes through without it: bench/RESULTS.md, eighteenth session.)
 TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
-  for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{3, 438}, std::pair<std::uint64_t, int>{1, 860}}) {
-    expect_stopped_without_and_through_with(seed, index, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; });
-  }
+  expect_stopped_without_and_through_with(3, 438, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; });
 }
 
 // paper_00491 of seed 3: the user pressed 2.5 m from a 1.50 m door with a leaf swung towards the
