@@ -210,7 +210,7 @@ bool low_jamb(const DoorwayGap& g, const FusedDepth& d, const DoorValidationPara
     if (at_jamb < p.low_jamb_rows) return -1;
     if (d.z_at(top, jamb_x) - floor_z_F >= p.low_jamb_max_height_m) return 0;
     int behind = 0;
-    for (int v = 0; v < top; ++v) {
+    for (int v = 0; v < top && behind < p.low_jamb_rows; ++v) {
       behind += d.at(u, v) >= jamb_x + p.low_jamb_behind_m && returned_at(u, v, jamb_x) ? 1 : 0;
     }
     return behind >= p.low_jamb_rows ? 1 : 0;
