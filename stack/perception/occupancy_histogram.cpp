@@ -12,13 +12,29 @@ namespace copilot {
 
 namespace {
 // Walking away from a jamb along the boundaries beside it, a lone boundary past the run, once the
-// walk has found kBeforeStray within it, does not end the walk; more than kMaxStrays in a row do.
+// walk has found kBeforeStray within it, is skipped; more than kMaxStrays in a row end the walk.
 // Where a sensor beside F sees past a jamb's edge (or a reveal's far corner) and the near surface's
 // own pixels are missing in F, one column shows the room behind, in the middle of the wall. Next to
 // the jamb it does end the walk: there a column between two such looks is a stop or a reveal seen
 // at an angle, and the opening starts there, not at the wall face past the look.
-constexpr int kMaxStrays = 1;
-constexpr int kBeforeStray = 2;
+class JambWalk {
+ public:
+  enum class Step { kWithin, kStray, kEnd };
+  // The next valid boundary of the walk, within the run or past it.
+  Step next(bool within_run) {
+    if (within_run) {
+      strays_ = 0;
+      ++within_;
+      return Step::kWithin;
+    }
+    return ++strays_ > kMaxStrays || within_ < kBeforeStray ? Step::kEnd : Step::kStray;
+  }
+
+ private:
+  static constexpr int kMaxStrays = 1;
+  static constexpr int kBeforeStray = 2;
+  int strays_{0}, within_{0};
+};
 }  // namespace
 
 void load(ParamReader& r, DoorLineParams& p) {
@@ -241,18 +257,14 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   for (int side = 0; side < 2; ++side) {
     const int step = side == 0 ? -1 : +1;
     const Eigen::Vector2d from(c[static_cast<std::size_t>(edges[side])].x_m, c[static_cast<std::size_t>(edges[side])].y_m);
-    int strays = 0, walked = 0;
+    JambWalk walk;
     for (long k = edges[side]; k >= 0 && k < n; k += step) {
       const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
       if (!b.valid || b.sparse) continue;
       const Eigen::Vector2d xy(b.x_m, b.y_m);
-      if ((xy - from).norm() > p.run_m) {
-        if (++strays > kMaxStrays || walked < kBeforeStray) break;
-        continue;
-      }
-      strays = 0;
-      ++walked;
-      pts.push_back({static_cast<int>(k), side, xy});
+      const JambWalk::Step s = walk.next((xy - from).norm() <= p.run_m);
+      if (s == JambWalk::Step::kEnd) break;
+      if (s == JambWalk::Step::kWithin) pts.push_back({static_cast<int>(k), side, xy});
     }
   }
   if (static_cast<int>(pts.size()) < p.min_inliers) return false;
@@ -417,17 +429,16 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
   if (end_column) *end_column = -1;
   Eigen::Vector2d farthest = from;
   bool reached = false;  // a boundary past half the run
-  int n = 0, strays = 0;
+  int n = 0;
+  JambWalk walk;
   for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(c.size()); k += step) {
     const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
     if (!b.valid || b.sparse) continue;
     const Eigen::Vector2d xy(b.x_m, b.y_m);
     const double r = (xy - from).norm();
-    if (r > run_m) {
-      if (++strays > kMaxStrays || n < kBeforeStray) break;
-      continue;
-    }
-    strays = 0;
+    const JambWalk::Step s = walk.next(r <= run_m);
+    if (s == JambWalk::Step::kEnd) break;
+    if (s == JambWalk::Step::kStray) continue;
     ++n;
     if (r > 0.5 * run_m) {
       farthest = xy;
