@@ -153,9 +153,11 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   {
     // The user sees the furniture and the door leaves, and steers round them; the walls and the
     // door's frame it handles by aiming at the opening, but it does not turn or back into them.
+    // What hangs above the chair with its user (the header over the opening, as high as the
+    // stack's obstacle band goes) it passes under: the chair in the doorway can back out.
     std::vector<Polygon2> seen, structure;
     for (const auto& part : g.parts) {
-      if (part.is_floor) continue;
+      if (part.is_floor || part.bottom_z_m() >= params.stack.obstacles.max_height_m) continue;
       const bool steered_round = part.name.rfind("door_leaf", 0) == 0 || part.name.rfind("clutter", 0) == 0;
       const Eigen::Vector2d h = 0.5 * part.size_m.head<2>();
       const double radius = part.shape == worlds::Part::Shape::kCylinder ? part.size_m.x() : 0.0;

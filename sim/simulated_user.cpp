@@ -141,6 +141,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
   double jx = 0.0, jy = 0.0;
   bool want_back = false, want_left = false, want_right = false;
   const bool aided = state == bus::ControlState::kTraversing || state == bus::ControlState::kDone;
+  if (aided) waiting_since_s_ = -1.0;  // driven by the aid, the user is not waiting: a stop starts a new wait
   if (state == bus::ControlState::kTraversing && user_.profile == worlds::UserProfile::kOverride && user_.override_after_s >= 0.0 &&
       t - traverse_since_s_ >= user_.override_after_s) {
     // Grabs the joystick back: steers off to the side.

@@ -157,8 +157,10 @@ void Copilot::plan(double t_s) {
     if (track && track->id == committed_->id) committed_ = *track;
   } else if (track && track->available) {
     committed_ = *track;  // the door a press would commit to
-  } else {
-    committed_.reset();
+  } else if (!resumable_ || !committed_ ||
+             (committed_->centre_odom_m - T.translation_m).norm() > config_.commit_distance_m) {
+    committed_.reset();  // (a traversal that stopped leaves its door to be pressed again while it is near)
+    resumable_ = false;
   }
   if (!committed_) {
     status_.path.reset();
@@ -251,8 +253,11 @@ void Copilot::control(double t_s, std::vector<can_frame>& tx) {
     in.head_array_pressed = pad_pressed_;
     traverse_pressed_ = tapped_ = pad_pressed_ = false;
     const auto T = odometry_.pose();
-    in.door_available = tracker_.available();
     const bool traversing = shared_.state() == AidState::kTraversing;
+    // A traversal that stopped (the path blocked, say, with the chair's corner at a jamb) leaves its
+    // door offered while the chair stays within commit_distance_m of it, though the tracker, up
+    // close, has lost it: the button resumes, or the user backs off and presses again.
+    in.door_available = tracker_.available() || (resumable_ && committed_);
     if (traversing && committed_) {
       const auto& track = tracker_.track();
       const bool kept = track && track->id == committed_->id;
@@ -269,6 +274,11 @@ void Copilot::control(double t_s, std::vector<can_frame>& tx) {
     in.encoders_stamp_s = encoders_t_;
     in.fault = fault_;
     const SharedControlOutput out = shared_.step(in);
+    if (out.state == AidState::kTraversing) {
+      resumable_ = false;  // until it stops; a user who takes over, or DONE, leaves nothing to resume
+    } else if (out.state == AidState::kStopped && status_.control.state == AidState::kTraversing && out.reason != StopCause::kFault) {
+      resumable_ = committed_.has_value();
+    }
     if (out.state == AidState::kDone && status_.control.state != AidState::kDone) {
       tracker_.reset();  // that door is behind the chair now
       committed_.reset();

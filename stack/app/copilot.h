@@ -130,6 +130,7 @@ class Copilot {
   bool traverse_pressed_{false}, tapped_{false}, pad_pressed_{false};
   double sensors_t_{-1e9}, encoders_t_{-1e9};
   std::optional<TrackedDoor> committed_;
+  bool resumable_{false};  // committed_ is a stopped traversal's door, offered again while it is near
   int blocked_{0};
   bool fault_{false};
   double next_control_t_{-1e9}, next_plan_t_{-1e9}, next_display_t_{-1e9}, next_heartbeat_t_{-1e9};

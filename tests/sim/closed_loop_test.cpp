@@ -220,42 +220,65 @@ TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
   }
 }
 
-// paper scenario `index` of `seed`: stopped_blocked with `without` applied to the stack's
-// parameters, and through, untouched and with clearance, with the defaults.
+// A user who presses once: stopped, it does not press again or back off.
+EpisodeParams one_press() {
+  EpisodeParams p = calibrated();
+  p.user.max_presses = 1;
+  return p;
+}
+
+// paper scenario `index` of `seed`: stopped_blocked with `without` applied to the episode's
+// parameters (the stack's or the user's), and through, untouched and with clearance, without it
+// (that episode returned); both from `base`.
 template <typename Without>
-void expect_stopped_without_and_through_with(std::uint64_t seed, int index, Without without) {
+EpisodeResult expect_stopped_without_and_through_with(std::uint64_t seed, int index, Without without,
+                                                      const EpisodeParams& base = calibrated()) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, seed, index);
-  EpisodeParams off = calibrated();
+  EpisodeParams off = base;
   without(off);
   const EpisodeResult stuck = run_episode(s, chair(), off);
   EXPECT_EQ(stuck.outcome, Outcome::kStoppedBlocked) << s.name << ": " << stuck.detail;
-  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  const EpisodeResult r = run_episode(s, chair(), base);
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << ": " << r.detail;
   EXPECT_EQ(r.contacts, 0) << s.name << ": " << r.detail;
   EXPECT_GT(r.min_clearance_m, 0.0) << s.name;
+  return r;
+}
+
+// paper_00860 of seed 1: pressed 0.79 m off the centreline 1.55 m before a 0.84 m opening, the
+// chair turned in at 28 deg and stopped with its corner at the jamb (path blocked). Up close the
+// tracker has lost the door; the stopped traversal's door is still offered, so the user presses
+// again, stops again, backs straight off (under the header over the opening, which it does not
+// count as in its way) and presses once more; from there the chair lines up and goes through.
+// Without the back-off it stays stopped.
+TEST(ClosedLoop, AChairStoppedAtAJambBacksOffAndGoesThrough) {
+  const EpisodeResult r = expect_stopped_without_and_through_with(1, 860, [](EpisodeParams& p) { p.user.max_back_offs = 0; });
+  EXPECT_EQ(r.backed_off, 1) << r.scenario;
 }
 
 // paper_00128 and 00531 of seed 3: a leaf hinged at the jamb on the chair's side, swung towards
 // it. The centreline's carrot lies beyond the leaf, and the arcs towards it ran the chair's nose
-// to the leaf's end, where it stopped for good (with the user's back-offs, or without). With
-// the leaf on the straight way to the carrot, the planner steers by the route guide round its
-// end instead, and the chair goes through.
+// to the leaf's end, where it stopped (for good, before a stopped traversal's door was offered
+// again). With the leaf on the straight way to the carrot, the planner steers by the route guide
+// round its end instead, and the chair goes through at the first press. (A user who presses
+// again, or backs off, now gets through without the detour too: one press here.)
 TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   for (const int index : {128, 531}) {
     ASSERT_EQ(worlds::generate_scenario(worlds::Profile::kPaper, 3, index).door.type, worlds::DoorType::kHinged) << index;
-    expect_stopped_without_and_through_with(3, index, [](EpisodeParams& p) { p.stack.route.enabled = false; });
+    expect_stopped_without_and_through_with(3, index, [](EpisodeParams& p) { p.stack.route.enabled = false; }, one_press());
   }
 }
 
 // paper_00438 of seed 3: at 0.3-0.4 m/s, the chair's side a few centimetres from a leaf's end
 // (going round it), every arc of the dynamic window held for the horizon ran into it: no
-// trajectory, a stop, and from standstill no arc either. Braking as it turns (brake_fallback),
-// the chair curves clear of it and goes through. (paper_00860 of seed 1, turning into a 0.84 m
+// trajectory, a stop, and from standstill no arc either (at the one press here; pressed again,
+// it now goes through without the fallback too). Braking as it turns (brake_fallback), the
+// chair curves clear of it and goes through. (paper_00860 of seed 1, turning into a 0.84 m
 // opening, was the second case; since its door is measured at the leaf's face, 0.845 m wide and
 // centred 2 cm off the frame's centre away from the leaf (it was 0.893 m and centred on the frame),
 // it stops with the fallback and goes through without it: bench/RESULTS.md, eighteenth session.)
 TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
-  expect_stopped_without_and_through_with(3, 438, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; });
+  expect_stopped_without_and_through_with(3, 438, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; }, one_press());
 }
 
 // paper_00491 of seed 3: the user pressed 2.5 m from a 1.50 m door with a leaf swung towards the

@@ -18,35 +18,43 @@ namespace {
 
 const ChairModel& chair() { return copilot::testing::test_chair(); }
 
-// Two frames per sensor of a 90 cm doorway 2 m ahead, rendered once.
+// Two frames per sensor of a 90 cm doorway 2 m ahead (or, hidden, of the same doorway behind a
+// box 1.9 m tall and 1.4 m wide 0.9 m ahead of the chair), rendered once.
+std::vector<std::vector<DepthImage>> render_door_frames(bool hidden) {
+  worlds::Scenario s;
+  s.seed = 5;
+  s.layout = worlds::Layout::kDoorway;
+  s.doorway.width_m = 0.9;
+  s.beyond.type = worlds::Beyond::kRoom;
+  s.chair = {-2.0, 0.0, 0.0};
+  if (hidden) s.clutter.push_back({worlds::ClutterKind::kBox, {-0.9, 0.0, 0.0}, {0.4, 1.4, 1.9}, worlds::Material::kMatte});
+  const worlds::WorldGeometry g = worlds::build_world(s);
+  sim::DepthRenderer renderer(s, g, &chair(), {});
+  const Transform3<frame::World, frame::Vehicle> T(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-2.0, 0.0, 0.0));
+  std::vector<std::vector<DepthImage>> out(2, std::vector<DepthImage>(chair().sensors.size()));
+  for (std::size_t k = 0; k < chair().sensors.size(); ++k) {
+    sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset("carmine-1.09"), s.seed);
+    for (std::size_t f = 0; f < 2; ++f) sensor.capture(T, 0.0, f, out[f][k]);
+  }
+  return out;
+}
 const std::vector<std::vector<DepthImage>>& door_frames() {
-  static const std::vector<std::vector<DepthImage>> frames = [] {
-    worlds::Scenario s;
-    s.seed = 5;
-    s.layout = worlds::Layout::kDoorway;
-    s.doorway.width_m = 0.9;
-    s.beyond.type = worlds::Beyond::kRoom;
-    s.chair = {-2.0, 0.0, 0.0};
-    const worlds::WorldGeometry g = worlds::build_world(s);
-    sim::DepthRenderer renderer(s, g, &chair(), {});
-    const Transform3<frame::World, frame::Vehicle> T(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-2.0, 0.0, 0.0));
-    std::vector<std::vector<DepthImage>> out(2, std::vector<DepthImage>(chair().sensors.size()));
-    for (std::size_t k = 0; k < chair().sensors.size(); ++k) {
-      sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset("carmine-1.09"), s.seed);
-      for (std::size_t f = 0; f < 2; ++f) sensor.capture(T, 0.0, f, out[f][k]);
-    }
-    return out;
-  }();
+  static const std::vector<std::vector<DepthImage>> frames = render_door_frames(false);
+  return frames;
+}
+const std::vector<std::vector<DepthImage>>& hidden_frames() {
+  static const std::vector<std::vector<DepthImage>> frames = render_door_frames(true);
   return frames;
 }
 
 // A scripted chair bus around one Copilot: encoders, joystick and input events in; DISPLAY and MOTOR_DEMAND out.
 struct Rig {
-  Copilot copilot{chair(), CopilotConfig{}};
+  explicit Rig(const CopilotConfig& config = {}) : copilot(chair(), config) {}
+  Copilot copilot;
   bus::FrameEncoder input;    // the input device and the motor controller's frames
   bus::FrameReceiver watch;   // reads what the stack sends
   double t{0.0};
-  bool encoders{true}, depth{true};
+  bool encoders{true}, depth{true}, hidden{false};
   int joy_x{0}, joy_y{0};
   std::vector<bus::TimedFrame> extra;
   bus::Display display{};
@@ -66,7 +74,7 @@ struct Rig {
     std::vector<DepthImage> frames;
     std::vector<const DepthImage*> ptrs(chair().sensors.size(), nullptr);
     if (depth && n % 3 == 0) {
-      frames = door_frames()[static_cast<std::size_t>(n / 3) % 2];
+      frames = (hidden ? hidden_frames() : door_frames())[static_cast<std::size_t>(n / 3) % 2];
       for (std::size_t k = 0; k < frames.size(); ++k) {
         frames[k].stamp_s = t;
         ptrs[k] = &frames[k];
@@ -135,6 +143,53 @@ TEST(Copilot, DoorIconButtonOverrideAndStopsOverTheBus) {
   EXPECT_EQ(rig.display.state, bus::ControlState::kStopped);
   EXPECT_EQ(rig.display.reason, bus::StopReason::kSensorsStale);
   EXPECT_FALSE(rig.display.door_icon);
+}
+
+// A traversal that stops leaves its door offered while the chair is within commit_distance_m
+// of it, though the tracker has lost it (up close, a chair stopped with its corner at a jamb
+// sees no door): a press resumes, or the user drives (backs off) and presses again. Farther
+// than that, or once the user has taken over a traversal, the door goes with the tracker's.
+TEST(Copilot, AStoppedTraversalsDoorIsOfferedAgainWhileItIsNear) {
+  for (const bool near : {true, false}) {
+    CopilotConfig config;
+    if (!near) config.commit_distance_m = 1.5;  // the door is 2 m away
+    Rig rig(config);
+    rig.run(1.0);
+    ASSERT_TRUE(rig.display.door_icon) << near;
+    rig.press();
+    rig.run(0.3);
+    ASSERT_EQ(rig.display.state, bus::ControlState::kTraversing) << near;
+    rig.depth = false;  // a stop (sensors stale) ...
+    rig.run(0.4);
+    ASSERT_EQ(rig.display.state, bus::ControlState::kStopped) << near;
+    rig.depth = true;   // ... and, the depth back, the door hidden: the tracker loses it
+    rig.hidden = true;
+    rig.run(1.0);
+    EXPECT_FALSE(rig.copilot.status().door) << near << ": the tracker still has the door";
+    EXPECT_EQ(rig.display.state, bus::ControlState::kStopped) << near;
+    if (!near) {
+      EXPECT_FALSE(rig.display.door_icon) << "offered again 2 m from a door, beyond commit_distance_m";
+      continue;
+    }
+    EXPECT_TRUE(rig.display.door_icon) << "the stopped traversal's door is not offered again";
+    // The user drives (backs off): the door is still offered, and a press commits to it.
+    rig.joy_y = -50;
+    rig.run(0.1);
+    rig.joy_y = 0;
+    rig.run(0.1);
+    EXPECT_EQ(rig.display.state, bus::ControlState::kDoorAvailable);
+    EXPECT_TRUE(rig.display.door_icon);
+    rig.press();
+    rig.tick();
+    EXPECT_EQ(rig.display.state, bus::ControlState::kTraversing);
+    // Taken over, the traversal leaves nothing to resume.
+    rig.joy_x = 50;
+    rig.tick();
+    rig.joy_x = 0;
+    rig.run(0.1);
+    EXPECT_EQ(rig.display.reason, bus::StopReason::kUserOverride);
+    EXPECT_FALSE(rig.display.door_icon) << "a door offered after the user took over";
+  }
 }
 
 TEST(Copilot, BadFramesAreCountedAndDropped) {
