@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include <Eigen/Eigenvalues>
 
@@ -45,6 +46,8 @@ void load(ParamReader& r, DoorLineParams& p) {
   r.field("min_run_m", p.min_run_m);
   r.field("max_angle_rad", p.max_angle_rad);
   r.field("max_run_angle_rad", p.max_run_angle_rad);
+  r.field("hinge_depth_m", p.hinge_depth_m);
+  r.ensure(p.hinge_depth_m >= 0.0, "hinge_depth_m", "must not be negative");
   r.ensure(p.min_inliers >= 2, "min_inliers", "must be at least 2");
   r.ensure(p.tolerance_m > 0.0, "tolerance_m", "must be positive");
   r.ensure(p.tolerance_k >= 0.0, "tolerance_k", "must not be negative");
@@ -402,15 +405,56 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     if (!found[1 - side]) continue;
     const Eigen::Vector2d outward = (jamb[side] - jamb[1 - side]).normalized();
     double nearest = (jamb[side] - jamb[1 - side]).dot(outward);
-    for (const Sample& s : pts) {
-      if (s.side != side) continue;
-      const Eigen::Vector2d q = on_line_at(s.xy);
+    const auto nearer = [&](const Eigen::Vector2d& xy) {
+      const Eigen::Vector2d q = on_line_at(xy);
       const double t = (q - jamb[1 - side]).dot(outward);
       if (t > 0.0 && t < nearest) {
         nearest = t;
         jamb[side] = q;
       }
+    };
+    for (const Sample& s : pts) {
+      if (s.side == side) nearer(s.xy);
     }
+    // This side's boundaries out from the edge (a leaf seen at a slant, or along its length, whose
+    // sparse boundaries take no part in the fit), fitted by a line: where it runs across the door
+    // line (a leaf or a reveal along the normal), it meets the line where the leaf hangs, and the
+    // opening starts there if that is nearer. A leaf swung in past square, seen from the other
+    // side, leans away from the opening; its thickness hangs into it at the hinge, hidden behind
+    // the jamb, and every boundary on its face projects wide of that (negatives_00409 of seed 51).
+    const int step = side == 0 ? -1 : +1;
+    const Eigen::Vector2d from(e.x_m, e.y_m);
+    // The side's boundaries (the leaf's, or a reveal's), in walking order; twice over (their
+    // centroid, then their scatter about it), with no buffer.
+    const auto each = [&](const auto& use) {
+      for (long k = column[side]; k >= 0 && k < n; k += step) {
+        const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
+        if (!b.valid) continue;
+        const Eigen::Vector2d xy(b.x_m, b.y_m);
+        if ((xy - from).norm() > p.run_m) break;
+        use(xy);
+      }
+    };
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int count = 0;
+    each([&](const Eigen::Vector2d& xy) {
+      nearer(xy);
+      sum += xy;
+      ++count;
+    });
+    if (count < 5) continue;
+    const Eigen::Vector2d centroid = sum / static_cast<double>(count);
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    each([&](const Eigen::Vector2d& xy) { cov += (xy - centroid) * (xy - centroid).transpose(); });
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    const Eigen::Vector2d dir = eig.eigenvectors().col(1);
+    const double across = dir.dot(normal);
+    if (std::abs(across) < std::cos(0.25 * std::numbers::pi)) continue;  // more along the line than across it: no leaf at its hinge
+    // Where the leaf hangs: on the door line (the near face) for one swung out, towards the chair;
+    // hinge_depth_m behind it for one swung in, behind the wall (run on to the line, a leaf past
+    // square would lean in by the wall's thickness times its overhang's slope).
+    const double depth = (centroid - mean).dot(normal) > 0.0 ? p.hinge_depth_m : 0.0;
+    nearer(centroid + ((depth - (centroid - mean).dot(normal)) / across) * dir);
   }
   const bool on_line = found[0] && found[1];
   g.left_m = jamb[0];

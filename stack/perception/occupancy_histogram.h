@@ -32,6 +32,10 @@ struct DoorLineParams {
   // line crossing the wall beside one jamb and the far wall of a corridor behind the other at 40 deg
   // and 12 deg picks up a band-width's run of each, but across it.
   double max_run_angle_rad{0.26};  // 15 deg
+  // A leaf swung in (away from the chair) hangs from the wall's far face, at least this far behind
+  // the door line (the wall's near face): the thinnest wall expected. A leaf's face fitted behind
+  // the line is run on to this depth, not to the line, where the hinge would be.
+  double hinge_depth_m{0.10};
 };
 void load(ParamReader& r, DoorLineParams& p);
 

@@ -343,6 +343,32 @@ TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.10);
 }
 
+TEST(DoorDetection, ALeafSwungInPastSquareNarrowsTheOpeningAtItsHiddenHinge) {
+  // A leaf hinged at the jamb and swung into the room past square hangs its thickness into the
+  // opening at the hinge, which is hidden behind the jamb; seen from the other side, its face
+  // leans away from the opening, so every boundary on it projects onto the door line wide of the
+  // hinge. negatives_00409 of seed 51 (0.81 m frame, leaf at 97 deg: 0.765 m clear) at 1.4 m and
+  // negatives_00361 of seed 41 (0.806 m, 98.5 deg: 0.761 m) at 2.0 m were offered 4-5 cm wide,
+  // over the ADA minimum. The side's boundaries, fitted by a line that runs across the door line,
+  // meet it where the leaf hangs.
+  for (const auto& [seed, index] : {std::pair{51u, 409}, std::pair{41u, 361}}) {
+    const worlds::Scenario s = approached(worlds::generate_scenario(worlds::Profile::kNegatives, seed, index), 0.7);
+    const Seen seen = look(s, "carmine-1.09", 1, {}, {}, true);
+    EXPECT_FALSE(seen.door.has_value()) << s.name << ": offered " << (seen.door ? seen.door->width_m : 0.0) << " m";
+    EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(), [&](const DoorCandidate& c) {
+      return c.rejection == DoorRejection::kTooNarrow && std::abs(c.door.width_m - s.clear_width_m()) < 0.03;
+    })) << s.name << " (" << s.clear_width_m() << " m clear): " << why(seen);
+  }
+  // The face runs on to the wall's far face, not to the door line (its near face): paper_00394 of
+  // seed 51 (0.886 m frame in a 0.141 m wall, leaf at 109 deg: 0.841 m clear), at 1.8 m, was
+  // measured 25 cm wide (its leaf's end projected), and run on to the near face 4 cm narrow
+  // (0.80 m: under the ADA minimum).
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 51, 394);
+  const Seen seen = look(s, "carmine-1.09", 0, {}, {}, true);
+  ASSERT_TRUE(seen.door.has_value()) << s.name << ": " << why(seen);
+  EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.02) << s.name;
+}
+
 TEST(DoorDetection, ADoorLineRunsAlongTheWallsItIsFittedTo) {
   // hard_00029 (seed 1) from its start pose, 1.9 m out and 26 deg off: double glass leaves and a
   // glass sidelight return nothing, so beside the right jamb the sensors see the corridor's far wall,

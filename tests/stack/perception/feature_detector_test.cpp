@@ -289,6 +289,13 @@ TEST(FeatureDetector, ParamsLoadStrictly) {
         typo.finish();
       },
       ParamError);  // named: "copilot.yaml:2: sparse_surface.run_colums: unknown key"
+  // The door line's hinge depth: read, and never negative.
+  ParamReader hinge = ParamReader::from_string("door_line:\n  hinge_depth_m: 0.15\n", "copilot.yaml");
+  load(hinge, h);
+  hinge.finish();
+  EXPECT_DOUBLE_EQ(h.door_line.hinge_depth_m, 0.15);
+  ParamReader negative = ParamReader::from_string("door_line:\n  hinge_depth_m: -0.1\n", "copilot.yaml");
+  EXPECT_THROW(load(negative, h), ParamError);
 }
 
 }  // namespace
