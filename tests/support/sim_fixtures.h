@@ -23,6 +23,17 @@ inline Transform3<frame::World, frame::Vehicle> start_pose(const worlds::Scenari
   return {rotation_from_rpy(0, 0, s.chair.yaw_deg * std::numbers::pi / 180.0), Eigen::Vector3d(s.chair.x_m, s.chair.y_m, 0.0)};
 }
 
+// A 90 cm doorway into a room, the chair 2 m in front of it and facing it.
+inline worlds::Scenario doorway_two_metres_ahead(std::uint64_t seed) {
+  worlds::Scenario s;
+  s.seed = seed;
+  s.layout = worlds::Layout::kDoorway;
+  s.doorway.width_m = 0.9;
+  s.beyond.type = worlds::Beyond::kRoom;
+  s.chair = {-2.0, 0.0, 0.0};
+  return s;
+}
+
 // The scenario mirrored left for right about the door's axis (world y = 0): the chair, the clutter,
 // the pedestrians' paths, the obstruction beyond and the hinge. The chair and its sensors are
 // symmetric, so what one jamb saw the other sees.

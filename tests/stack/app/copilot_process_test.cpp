@@ -57,12 +57,7 @@ ProcessRun run(const std::string& args) {
 fs::path record_depth(const std::string& label) {
   const fs::path root = fs::path(::testing::TempDir()) / ("copilot_png_" + label);
   fs::remove_all(root);
-  worlds::Scenario s;
-  s.seed = 9;
-  s.layout = worlds::Layout::kDoorway;
-  s.doorway.width_m = 0.9;
-  s.beyond.type = worlds::Beyond::kRoom;
-  s.chair = {-2.0, 0.0, 0.0};
+  worlds::Scenario s = testing::doorway_two_metres_ahead(9);
   const worlds::WorldGeometry g = worlds::build_world(s);
   sim::DepthRenderer renderer(s, g, &chair(), {});
   const Transform3<frame::World, frame::Vehicle> T(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-2.0, 0.0, 0.0));

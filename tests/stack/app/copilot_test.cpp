@@ -21,12 +21,7 @@ const ChairModel& chair() { return copilot::testing::test_chair(); }
 // Two frames per sensor of a 90 cm doorway 2 m ahead (or, hidden, of the same doorway behind a
 // box 1.9 m tall and 1.4 m wide 0.9 m ahead of the chair), rendered once.
 std::vector<std::vector<DepthImage>> render_door_frames(bool hidden) {
-  worlds::Scenario s;
-  s.seed = 5;
-  s.layout = worlds::Layout::kDoorway;
-  s.doorway.width_m = 0.9;
-  s.beyond.type = worlds::Beyond::kRoom;
-  s.chair = {-2.0, 0.0, 0.0};
+  worlds::Scenario s = testing::doorway_two_metres_ahead(5);
   if (hidden) s.clutter.push_back({worlds::ClutterKind::kBox, {-0.9, 0.0, 0.0}, {0.4, 1.4, 1.9}, worlds::Material::kMatte});
   const worlds::WorldGeometry g = worlds::build_world(s);
   sim::DepthRenderer renderer(s, g, &chair(), {});
