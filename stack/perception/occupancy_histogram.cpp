@@ -453,8 +453,8 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
     // Where the leaf hangs: on the door line (the near face) for one swung out, towards the chair;
     // hinge_depth_m behind it for one swung in, behind the wall (run on to the line, a leaf past
     // square would lean in by the wall's thickness times its overhang's slope).
-    const double depth = (centroid - mean).dot(normal) > 0.0 ? p.hinge_depth_m : 0.0;
-    nearer(centroid + ((depth - (centroid - mean).dot(normal)) / across) * dir);
+    const double behind = (centroid - mean).dot(normal);
+    nearer(centroid + (((behind > 0.0 ? p.hinge_depth_m : 0.0) - behind) / across) * dir);
   }
   const bool on_line = found[0] && found[1];
   g.left_m = jamb[0];

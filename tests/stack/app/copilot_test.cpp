@@ -6,11 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
+#include <cstdint>
+#include <vector>
 
-#include "sim/render/depth_renderer.h"
-#include "sim/sensor/depth_camera.h"
-#include "worlds/world_geometry.h"
 #include "tests/support/sim_fixtures.h"
 
 namespace copilot {
@@ -23,14 +21,8 @@ const ChairModel& chair() { return copilot::testing::test_chair(); }
 std::vector<std::vector<DepthImage>> render_door_frames(bool hidden) {
   worlds::Scenario s = testing::doorway_two_metres_ahead(5);
   if (hidden) s.clutter.push_back({worlds::ClutterKind::kBox, {-0.9, 0.0, 0.0}, {0.4, 1.4, 1.9}, worlds::Material::kMatte});
-  const worlds::WorldGeometry g = worlds::build_world(s);
-  sim::DepthRenderer renderer(s, g, &chair(), {});
-  const Transform3<frame::World, frame::Vehicle> T(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-2.0, 0.0, 0.0));
-  std::vector<std::vector<DepthImage>> out(2, std::vector<DepthImage>(chair().sensors.size()));
-  for (std::size_t k = 0; k < chair().sensors.size(); ++k) {
-    sim::SimulatedDepthSensor sensor(renderer, chair().sensors[k], sim::structured_light_preset("carmine-1.09"), s.seed);
-    for (std::size_t f = 0; f < 2; ++f) sensor.capture(T, 0.0, f, out[f][k]);
-  }
+  std::vector<std::vector<DepthImage>> out;
+  for (std::uint64_t f = 0; f < 2; ++f) out.push_back(testing::render_sensors(s, testing::start_pose(s), "carmine-1.09", f));
   return out;
 }
 const std::vector<std::vector<DepthImage>>& door_frames() {
