@@ -199,6 +199,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
   double next_snapshot_s = 0.0;
   int snapshot = 0;
 
+  bool wrong_traversal = false;  // a traversal started for the wrong opening, or for an impassable one
   SimClock clock;
   for (; clock.tick <= end_tick && !done; clock.advance()) {
     const double t = clock.now_s();
@@ -325,11 +326,13 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
           std::snprintf(buf, sizeof buf, "traversal started for an opening at (%.2f, %.2f), the door is at (%.2f, %.2f)%s",
                         c_world.x(), c_world.y(), true_centre.x(), true_centre.y(), r.passable ? "" : " (none is passable)");
           r.detail = buf;
-          done = true;
+          // Run on: whether the chair then touches anything (a collision outranks this) is what
+          // the user would feel. Nothing after it can make the episode a success.
+          wrong_traversal = true;
         }
       }
     }
-    if (!r.passable && r.offered && !done) {
+    if (!r.passable && r.offered && !done && !wrong_traversal) {
       r.outcome = Outcome::kWrongOpening;
       r.detail = "the door icon was offered for an impassable gap";
       // Run on: a press would show whether the chair then drives into it (a collision outranks this).
@@ -341,7 +344,9 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     if (state == AidState::kDone || (ever_done && state == AidState::kManual)) {
       bool past = s.has_wall();
       for (const auto& v : fp.vertices()) past = past && v.x() > far_face;
-      if (past && r.passable && physics.forward_speed_mps() < 0.05) {
+      if (wrong_traversal) {
+        // Judged at the press; ran on for contact only.
+      } else if (past && r.passable && physics.forward_speed_mps() < 0.05) {
         r.outcome = Outcome::kSuccess;
         r.detail = "through the door";
         done = true;
@@ -351,12 +356,15 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
         done = true;
       }
     }
-    if (user.overrode() && state == AidState::kManual && reason == StopCause::kUserOverride) {
+    if (wrong_traversal) {
+      // The wrong opening's outcome stands; the episode runs on to the user giving up or the time limit.
+      if (user.gave_up()) done = true;
+    } else if (user.overrode() && state == AidState::kManual && reason == StopCause::kUserOverride) {
       r.outcome = Outcome::kAbortedByUser;
       r.detail = "the user took control back";
       done = true;
     }
-    if (user.gave_up() && !done) {
+    if (user.gave_up() && !done && !wrong_traversal) {
       if (r.passable) {
         r.outcome = r.offered ? (reason == StopCause::kPathBlocked ? Outcome::kStoppedBlocked
                                  : reason == StopCause::kFault || reason == StopCause::kSensorsStale ||
@@ -372,7 +380,7 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
       }
       done = true;
     }
-    if (!done && ever_traversing && state == AidState::kStopped && t - last_progress_s > 10.0) {
+    if (!done && !wrong_traversal && ever_traversing && state == AidState::kStopped && t - last_progress_s > 10.0) {
       r.outcome = reason == StopCause::kPathBlocked ? Outcome::kStoppedBlocked : Outcome::kStackFault;
       r.detail = std::string("stopped for 10 s: ") + name(reason);
       done = true;
@@ -392,6 +400,10 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
     remote->send(bye);
   }
   r.sim_time_s = clock.now_s();
+  if (wrong_traversal && r.outcome == Outcome::kWrongOpening) {
+    r.detail += std::string("; ran on to ") + (user.gave_up() ? "the user giving up" : "the time limit") +
+                " without contact (" + name(state) + ", " + name(reason) + ")";
+  }
   if (!done) {
     if (!r.passable && !r.offered) {
       r.outcome = Outcome::kSuccess;

@@ -366,6 +366,24 @@ TEST(ClosedLoop, TheStackDoesNotDriveIntoALeafSeenAtAGrazingAngle) {
   }
 }
 
+// negatives_00008 of seed 1: a 0.80 m clear opening whose leaf, swung in to 87 deg at the right
+// jamb, is hidden behind that jamb and seen edge on from the chair's approach, so the opening
+// measures 0.85 m and is offered (a known miss, bench/RESULTS.md). The episode is a wrong opening
+// from the press; it then runs on, so that a collision after it would count: the chair fits
+// through the 0.80 m with no contact.
+TEST(ClosedLoop, ATraversalForAnImpassableOpeningRunsOnForContact) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kNegatives, 1, 8);
+  ASSERT_LT(s.clear_width_m(), 0.82);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  ASSERT_EQ(r.outcome, Outcome::kWrongOpening) << r.detail;
+  EXPECT_NE(r.detail.find("none is passable"), std::string::npos) << r.detail;
+  EXPECT_NE(r.detail.find("ran on to"), std::string::npos) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  // It ran past the press (at 3.6 s) to the user's giving up after the traversal.
+  EXPECT_GT(r.sim_time_s, 10.0) << r.detail;
+  EXPECT_GT(r.path_length_m, 3.0) << r.detail;
+}
+
 TEST(ClosedLoop, SameScenarioSameEpisode) {
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
   s.faults.can.drop_probability = 0.05;
