@@ -497,6 +497,7 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const HistogramParams& p) {
   // A jamb pair of an ADA door at up to 45 deg lies within this depth of each other.
   constexpr double kMaxJambDepthDifference_m = 1.3;
+  constexpr double kMinFirstPassWidth_m = 0.5;  // no door is narrower (the ADA minimum is 0.82 m)
   std::vector<DoorwayGap> gaps;
   const auto n = c.size();
   // Each jamb: the median depth of the valid columns beside the opening, on the edge column's ray.
@@ -514,9 +515,10 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     const double x = xs[xs.size() / 5];
     return Eigen::Vector2d(x, c[edge].y_m);
   };
+  // Adds the gap between columns left and right; its width once refined (0 if not added).
   const auto add = [&](std::size_t left, std::size_t right, bool need_wall_line) {
     DoorwayGap gap{static_cast<int>(left), static_cast<int>(right), jamb(left, -1), jamb(right, +1)};
-    if (!refine_to_door_line(gap, c, p.door_line) && need_wall_line) return;
+    if (!refine_to_door_line(gap, c, p.door_line) && need_wall_line) return 0.0;
     gap.left_wall_dir = wall_direction(c, gap.left_column, -1, gap.left_m, p.wall_run_m, &gap.left_wall_end);
     gap.right_wall_dir = wall_direction(c, gap.right_column, +1, gap.right_m, p.wall_run_m, &gap.right_wall_end);
     narrow_to_clear_opening(gap, c, p.passage_from_m, p.passage_depth_m, p.front_from_m);
@@ -525,6 +527,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
       return o.left_column == gap.left_column && o.right_column == gap.right_column;
     });
     if (!repeated) gaps.push_back(gap);
+    return (gap.left_m - gap.right_m).norm();
   };
   std::vector<std::size_t> stepped_left, stepped_right;  // the jambs of the openings found by the first pass
   for (std::size_t left = 0; left + 1 < n; ++left) {
@@ -545,9 +548,13 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     };
     const std::size_t right = steps_near(left + 1, 1e9);
     if (right >= n) break;  // the opening runs off the image: its other side is not seen
-    add(left, right, false);
-    stepped_left.push_back(left);
-    stepped_right.push_back(right);
+    // A jamb whose first-pass opening is too narrow to be a door's (the end of what is seen through
+    // the opening beside a leaf swung in, paired with the other jamb) may still be one side of a
+    // door in the second pass.
+    if (add(left, right, false) >= kMinFirstPassWidth_m) {
+      stepped_left.push_back(left);
+      stepped_right.push_back(right);
+    }
     // Where that end lies deeper than the jamb it pairs with, it may be what is seen through the
     // opening past a leaf swung in (the far wall of a short room, whose returns begin beyond a
     // shadow or a stretch of no return): the opening may also end at the next column that steps
@@ -562,8 +569,8 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
   // stepped jamb, walking across the opening, it ends at the first boundary a
   // jump nearer than the deepest seen through it (on the leaf); refine_to_door_line
   // then walks along the wall line to the jamb. Both directions; starts the first
-  // pass used are skipped, and so is a gap whose jambs do not both end on a wall
-  // line, or that settles on known jambs.
+  // pass used for an opening a door's width are skipped, and so is a gap whose jambs
+  // do not both end on a wall line, or that settles on known jambs.
   const auto stepped = [](const std::vector<std::size_t>& v, std::size_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
   for (const int dir : {-1, +1}) {
     for (std::size_t i = 0; i < n; ++i) {

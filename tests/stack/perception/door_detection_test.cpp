@@ -369,6 +369,27 @@ TEST(DoorDetection, ALeafSwungInPastSquareNarrowsTheOpeningAtItsHiddenHinge) {
   EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.02) << s.name;
 }
 
+TEST(DoorDetection, AStepOnlyAtTheFarEndOfWhatIsSeenThroughTheOpeningDoesNotUseUpTheJamb) {
+  // paper_00529 of seed 61 (a 1.65 m frame, 1.605 m clear): the leaf, hinged left and swung in at
+  // 92 deg, reaches nearly across a 1.9 m corridor, so wall, leaf and far wall are one surface
+  // with no step at the hinge or at the leaf's end. The only steps are beside the right jamb, at
+  // the end of the far wall seen through the opening: the first pass paired those two (a
+  // "narrow 0.006 m" gap), and the second pass, walking from the right jamb across to the leaf,
+  // skipped that jamb as used. A jamb used only for an opening narrower than any door's is now
+  // tried again. Both poses eval-detection missed, through the chair's LUTs.
+  const worlds::Scenario base = worlds::generate_scenario(worlds::Profile::kPaper, 61, 529);
+  for (const auto& [share, frame] : {std::pair{1.0, 0u}, std::pair{0.7, 1u}}) {
+    const worlds::Scenario s = approached(base, share);
+    const std::string label = s.name + " at " + std::to_string(share);
+    const Seen seen = look(s, "carmine-1.09", frame, {}, {}, true);
+    ASSERT_TRUE(seen.door.has_value()) << label << ":" << why(seen);
+    EXPECT_NEAR(seen.door->width_m, s.clear_width_m(), 0.03) << label;
+    const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+    EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
+    EXPECT_NEAR(centre.y(), 0.0, 0.05) << label;
+  }
+}
+
 TEST(DoorDetection, ADoorLineRunsAlongTheWallsItIsFittedTo) {
   // hard_00029 (seed 1) from its start pose, 1.9 m out and 26 deg off: double glass leaves and a
   // glass sidelight return nothing, so beside the right jamb the sensors see the corridor's far wall,
