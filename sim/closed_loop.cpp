@@ -341,49 +341,49 @@ EpisodeResult run_episode(const worlds::Scenario& s, const ChairModel& chair, co
       ever_done = true;
       r.time_to_traverse_s = t - user.first_press_s();
     }
-    if (state == AidState::kDone || (ever_done && state == AidState::kManual)) {
-      bool past = s.has_wall();
-      for (const auto& v : fp.vertices()) past = past && v.x() > far_face;
-      if (wrong_traversal) {
-        // Judged at the press; ran on for contact only.
-      } else if (past && r.passable && physics.forward_speed_mps() < 0.05) {
-        r.outcome = Outcome::kSuccess;
-        r.detail = "through the door";
-        done = true;
-      } else if (!past && ever_done && std::abs(physics.forward_speed_mps()) < 0.02) {
-        r.outcome = Outcome::kTimeout;
-        r.detail = "the stack said DONE before the footprint was past the far face";
-        done = true;
-      }
-    }
     if (wrong_traversal) {
-      // The wrong opening's outcome stands; the episode runs on to the user giving up or the time limit.
+      // Judged at the press; the episode runs on for contact only, to the user giving up or the time limit.
       if (user.gave_up()) done = true;
-    } else if (user.overrode() && state == AidState::kManual && reason == StopCause::kUserOverride) {
-      r.outcome = Outcome::kAbortedByUser;
-      r.detail = "the user took control back";
-      done = true;
-    }
-    if (user.gave_up() && !done && !wrong_traversal) {
-      if (r.passable) {
-        r.outcome = r.offered ? (reason == StopCause::kPathBlocked ? Outcome::kStoppedBlocked
-                                 : reason == StopCause::kFault || reason == StopCause::kSensorsStale ||
-                                         reason == StopCause::kEncodersStale
-                                     ? Outcome::kStackFault
-                                     : Outcome::kTimeout)
-                              : Outcome::kNeverDetected;
-        r.detail = r.offered ? std::string("the user gave up: ") + name(state) + ", " + name(reason)
-                             : "the user waited in front of the door; no icon";
-      } else if (!r.offered) {
-        r.outcome = Outcome::kSuccess;
-        r.detail = "never offered";
+    } else {
+      if (state == AidState::kDone || (ever_done && state == AidState::kManual)) {
+        bool past = s.has_wall();
+        for (const auto& v : fp.vertices()) past = past && v.x() > far_face;
+        if (past && r.passable && physics.forward_speed_mps() < 0.05) {
+          r.outcome = Outcome::kSuccess;
+          r.detail = "through the door";
+          done = true;
+        } else if (!past && ever_done && std::abs(physics.forward_speed_mps()) < 0.02) {
+          r.outcome = Outcome::kTimeout;
+          r.detail = "the stack said DONE before the footprint was past the far face";
+          done = true;
+        }
       }
-      done = true;
-    }
-    if (!done && !wrong_traversal && ever_traversing && state == AidState::kStopped && t - last_progress_s > 10.0) {
-      r.outcome = reason == StopCause::kPathBlocked ? Outcome::kStoppedBlocked : Outcome::kStackFault;
-      r.detail = std::string("stopped for 10 s: ") + name(reason);
-      done = true;
+      if (user.overrode() && state == AidState::kManual && reason == StopCause::kUserOverride) {
+        r.outcome = Outcome::kAbortedByUser;
+        r.detail = "the user took control back";
+        done = true;
+      }
+      if (user.gave_up() && !done) {
+        if (r.passable) {
+          r.outcome = r.offered ? (reason == StopCause::kPathBlocked ? Outcome::kStoppedBlocked
+                                   : reason == StopCause::kFault || reason == StopCause::kSensorsStale ||
+                                           reason == StopCause::kEncodersStale
+                                       ? Outcome::kStackFault
+                                       : Outcome::kTimeout)
+                                : Outcome::kNeverDetected;
+          r.detail = r.offered ? std::string("the user gave up: ") + name(state) + ", " + name(reason)
+                               : "the user waited in front of the door; no icon";
+        } else if (!r.offered) {
+          r.outcome = Outcome::kSuccess;
+          r.detail = "never offered";
+        }
+        done = true;
+      }
+      if (!done && ever_traversing && state == AidState::kStopped && t - last_progress_s > 10.0) {
+        r.outcome = reason == StopCause::kPathBlocked ? Outcome::kStoppedBlocked : Outcome::kStackFault;
+        r.detail = std::string("stopped for 10 s: ") + name(reason);
+        done = true;
+      }
     }
     if (record && local && t >= next_snapshot_s && st.frames_fused > 0) {
       char file[64];
