@@ -53,6 +53,9 @@ void set_opening_for_clear_width(Scenario& s, double clear) {
     if (std::abs(err) < 5e-4) break;
     s.doorway.width_m = mm(s.doorway.width_m + err);
   }
+  // The frame is whole millimetres, so the clear width can end up to 0.5 mm under the target: a
+  // target at or over the ADA minimum must not come out impassable.
+  while (clear >= kAdaMinWidth_m && s.clear_width_m() < kAdaMinWidth_m) s.doorway.width_m = mm(s.doorway.width_m + 1e-3);
 }
 
 // How near the wall the chair may start: a leaf swung out towards it stands up to

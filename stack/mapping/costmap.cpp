@@ -1,6 +1,7 @@
 #include "stack/mapping/costmap.h"
 
 #include <algorithm>
+#include <limits>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -73,7 +74,7 @@ void load(ParamReader& r, CostmapParams& p) {
            "must be in 1..max_log_odds");
 }
 
-RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& footprint) : params_(params) {
+RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& footprint) : params_(params), footprint_(footprint) {
   n_ = static_cast<int>(std::lround(params_.size_m / params_.resolution_m));
   assert(n_ >= 10 && !footprint.empty());
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
@@ -323,6 +324,38 @@ double RollingCostmap::footprint_clearance_m(const Transform2<frame::Odom, frame
                                           field(), static_cast<float>(params_.size_m));
   if (best < 0.0f) return 0.0;  // off the grid: treat as touching
   return std::max(static_cast<double>(best) - 0.5 * params_.resolution_m, 0.0);
+}
+
+std::vector<Eigen::Vector2d> RollingCostmap::surface_points_near(const Transform2<frame::Odom, frame::Vehicle>& pose,
+                                                                  double within_m) const {
+  const AxisBox2 box = footprint_.transformed(pose).bounds();
+  const double r = params_.resolution_m;
+  const Eigen::Vector2d lo = ((box.min_m - origin_m_) / r).array().floor() - std::ceil(within_m / r);
+  const Eigen::Vector2d hi = ((box.max_m - origin_m_) / r).array().floor() + std::ceil(within_m / r);
+  const auto inv = pose.inverse();
+  std::vector<Eigen::Vector2d> out;
+  for (int iy = std::max(0, static_cast<int>(lo.y())); iy <= std::min(n_ - 1, static_cast<int>(hi.y())); ++iy) {
+    for (int ix = std::max(0, static_cast<int>(lo.x())); ix <= std::min(n_ - 1, static_cast<int>(hi.x())); ++ix) {
+      const auto i = static_cast<std::size_t>(index(ix, iy));
+      if (!occupied(i)) continue;
+      const Eigen::Vector2d p = origin_m_ + r * (Eigen::Vector2d(ix, iy) + hit_at_[i].cast<double>());
+      const Eigen::Vector2d q = inv * p;
+      if (footprint_.contains(q) || footprint_.boundary_distance_m(q) < within_m) out.push_back(p);
+    }
+  }
+  return out;
+}
+
+double RollingCostmap::footprint_distance_m(const Transform2<frame::Odom, frame::Vehicle>& pose,
+                                            const std::vector<Eigen::Vector2d>& points) const {
+  const auto inv = pose.inverse();
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& p : points) {
+    const Eigen::Vector2d q = inv * p;
+    if (footprint_.contains(q)) return 0.0;
+    best = std::min(best, footprint_.boundary_distance_m(q));
+  }
+  return best;
 }
 
 bool RollingCostmap::footprint_collides(const Transform2<frame::Odom, frame::Vehicle>& pose) const {

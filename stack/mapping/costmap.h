@@ -100,6 +100,15 @@ class RollingCostmap {
   double footprint_cost(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
   // Smallest distance from the outline to an occupied cell (clearance), m.
   double footprint_clearance_m(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
+  // Where the surfaces near the footprint placed at pose were seen: for each occupied cell whose
+  // last hit (a cell set directly: where it was set) lies within within_m of the footprint polygon,
+  // that point (odometry frame). The distance field runs from cell centre to cell centre, so at
+  // contact its clearance is several centimetres off either way, and it does not change while the
+  // outline slides along a cell.
+  std::vector<Eigen::Vector2d> surface_points_near(const Transform2<frame::Odom, frame::Vehicle>& pose, double within_m) const;
+  // The exact distance from the footprint polygon at pose to the nearest of points (odometry
+  // frame), 0 if one is inside it; infinity if there are none.
+  double footprint_distance_m(const Transform2<frame::Odom, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& points) const;
 
   const CostmapParams& params() const { return params_; }
   int cells() const { return n_; }
@@ -136,6 +145,7 @@ class RollingCostmap {
   mutable bool field_stale_{true};
   mutable std::vector<float> distance_m_;
   mutable std::vector<std::uint8_t> free_mask_, transformed_mask_;
+  Polygon2 footprint_;                  // vehicle frame
   std::vector<Eigen::Vector2d> outline_;
   std::vector<float> outline_x_, outline_y_;  // outline_ as floats, padded to a multiple of 8 (footprint_clearance_m)
   std::vector<Eigen::Vector2d> under_;  // vehicle frame: points a cell or more inside the footprint, every half cell

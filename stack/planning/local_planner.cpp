@@ -30,6 +30,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.field("lookahead_per_offset", p.lookahead_per_offset);
   r.field("c_max", p.c_max);
   r.field("escape_gain_m", p.escape_gain_m);
+  r.field("escape_exact_m", p.escape_exact_m);
   r.field("spot_turn_gain_rad", p.spot_turn_gain_rad);
   r.field("brake_fallback", p.brake_fallback);
   r.field("w_route", p.w_route);
@@ -42,6 +43,7 @@ void load(ParamReader& r, LocalPlannerParams& p) {
   r.ensure(p.lookahead_m > 0.0, "lookahead_m", "must be positive");
   r.ensure(p.goal_margin_m >= 0.0, "goal_margin_m", "must not be negative");
   r.ensure(p.escape_gain_m >= 0.0, "escape_gain_m", "must not be negative");
+  r.ensure(p.escape_exact_m >= 0.0 && p.escape_exact_m <= 0.5, "escape_exact_m", "must be in 0 .. 0.5 m");
   r.ensure(p.spot_turn_gain_rad >= 0.0, "spot_turn_gain_rad", "must not be negative");
   r.ensure(p.w_route >= 0.0, "w_route", "must not be negative");
   r.ensure(p.check_spacing_m > 0.0 && p.check_angle_rad > 0.0, "check_spacing_m", "check_spacing_m and check_angle_rad must be positive");
@@ -117,7 +119,15 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   const double clearance_now = costmap.footprint_clearance_m(pose);
   // (Not where it touches: clearance 0 cannot tell touching from overlapping.)
   const bool escaping = p.escape_gain_m > 0.0 && clearance_now > 0.0 && clearance_now <= costmap.params().margin_m;
-
+  // ... and by the exact distance to where the surfaces near it were seen (escape_exact_m;
+  // paper_00142 of closed-loop seed 9 slid on at 0.4 m/s with its outline one cell from a leaf's
+  // end and touched it with a drive wheel: the leaf's last 4.5 cm were never hit).
+  std::vector<Eigen::Vector2d> near;
+  double exact_floor = 0.0;
+  if (escaping && p.escape_exact_m > 0.0) {
+    near = costmap.surface_points_near(pose, p.escape_exact_m + costmap.params().resolution_m);
+    exact_floor = std::min(costmap.footprint_distance_m(pose, near), p.escape_exact_m) - 1e-4;
+  }
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
   VelocityCommand best_cmd;
@@ -176,7 +186,8 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       for (int k = 0; k < fine && !discarded; ++k) {
         move(f, s, w, k * fdt, fdt);
         const double d = costmap.footprint_clearance_m(f);
-        discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m);
+        discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m) ||
+                    costmap.footprint_distance_m(f, near) < exact_floor;
       }
     } else {
       for (int k = 0; k < steps; ++k) {

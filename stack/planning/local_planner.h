@@ -46,6 +46,13 @@ struct LocalPlannerParams {
   // from it are admissible (C_obst = c_max): the chair eases out of the corner it is in instead
   // of stopping for good. 0 turns this off.
   double escape_gain_m{0.01};
+  // ... judged also by the exact distance from the footprint polygon to where the surfaces near it
+  // were last hit: an escape comes no nearer those than this, or than the chair is now if it is
+  // nearer already. By the cells' distances alone a chair can slide on with its outline one cell
+  // from a leaf's end, "no nearer", for the whole horizon, and touch it: a thin surface's end (a
+  // leaf's 4.5 cm, seen edge-on) is not hit, and the chair follows its commands only to a
+  // centimetre or so. 0: the cells' distances alone.
+  double escape_exact_m{0.065};
   // Turns on the spot (v = 0, each w of the window), sampled only when the chair is slow enough
   // to stop within one period: one is admissible only if its end heading is at least this much
   // nearer the way to the carrot than the chair's heading now, so the chair never turns on the

@@ -366,6 +366,24 @@ TEST(ClosedLoop, TheStackDoesNotDriveIntoALeafSeenAtAGrazingAngle) {
   }
 }
 
+// paper_00142 of seed 9: a leaf swung out past square at the left jamb, the chair starting beside
+// it on the wall's side. Going round the leaf's end, the chair came within the margin of it by
+// the cells' distances and, escaping, slid on at up to 0.4 m/s with its outline one cell from the
+// leaf's end, "no nearer" for 1.2 s, until its left drive wheel touched the end: the leaf's last
+// 4.5 cm, seen edge-on, were never hit. Judged also by the exact distance to where the leaf was
+// seen (escape_exact_m), the escape keeps off it and the chair goes through.
+TEST(ClosedLoop, AnEscapeFromTheMarginKeepsOffWhereALeafsEndWasSeen) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 9, 142);
+  EpisodeParams cells_only = calibrated();
+  cells_only.stack.planner.escape_exact_m = 0.0;
+  const EpisodeResult touched = run_episode(s, chair(), cells_only);
+  EXPECT_EQ(touched.outcome, Outcome::kCollision) << touched.detail;
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_GT(r.min_clearance_m, 0.0) << r.detail;
+}
+
 // negatives_00008 of seed 1: a 0.80 m clear opening whose leaf, swung in to 87 deg at the right
 // jamb, is hidden behind that jamb and seen edge on from the chair's approach, so the opening
 // measures 0.85 m and is offered (a known miss, bench/RESULTS.md). The episode is a wrong opening

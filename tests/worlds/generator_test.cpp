@@ -51,7 +51,7 @@ TEST(Generator, PaperDoorsAreAdaWidthsMostlyNarrowWithTheStartsOfFig9) {
     const Scenario s = generate_scenario(Profile::kPaper, 3, i);
     ASSERT_EQ(s.layout, Layout::kDoorway);
     const double w = s.clear_width_m();
-    EXPECT_GE(w, kAdaMinWidth_m - 1e-3) << s.name;
+    EXPECT_GE(w, kAdaMinWidth_m) << s.name;
     EXPECT_LE(w, kAdaMaxWidth_m + 1e-3) << s.name;
     narrow += w < 1.0 ? 1 : 0;
     EXPECT_GE(-s.chair.x_m, 1.5) << s.name;
@@ -64,6 +64,14 @@ TEST(Generator, PaperDoorsAreAdaWidthsMostlyNarrowWithTheStartsOfFig9) {
   // Most in the lower range: the paper's Fig. 9.
   EXPECT_GT(narrow, n / 2);
   EXPECT_LT(narrow, n * 9 / 10);
+}
+
+// The frame is rounded to the millimetre after its width is solved for the clear width drawn:
+// paper_00241 of seed 61 drew 0.8200 m and came out 0.02 mm under the ADA minimum.
+TEST(Generator, APaperDoorDrawnAtTheAdaMinimumIsNotRoundedUnderIt) {
+  const Scenario s = generate_scenario(Profile::kPaper, 61, 241);
+  EXPECT_GE(s.clear_width_m(), kAdaMinWidth_m);
+  EXPECT_LT(s.clear_width_m(), kAdaMinWidth_m + 2e-3);  // the door drawn, not another
 }
 
 TEST(Generator, NegativesAreNeverPassableDoors) {
@@ -88,7 +96,7 @@ TEST(Generator, HardHasItsHazardsAndStaysPassable) {
   int door_kinds[4] = {0, 0, 0, 0};
   for (int i = 0; i < 300; ++i) {
     const Scenario s = generate_scenario(Profile::kHard, 9, i);
-    EXPECT_GE(s.clear_width_m(), kAdaMinWidth_m - 1e-3) << s.name;
+    EXPECT_GE(s.clear_width_m(), kAdaMinWidth_m) << s.name;
     ++door_kinds[static_cast<int>(s.door.type)];
     glass += (s.door.glass_leaf && s.door.type != DoorType::kNone) || s.door.sidelight_width_m > 0 ? 1 : 0;
     pedestrians += s.pedestrians.empty() ? 0 : 1;

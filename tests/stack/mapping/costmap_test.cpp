@@ -179,6 +179,36 @@ TEST(Costmap, FootprintIsLethalExactlyWhereThePolygonTouchesAnObstacle) {
   EXPECT_LT(near, 1.0);
 }
 
+// The cells' clearance runs from cell centre to cell centre: sliding along beside a cell it does
+// not change, while the distance to the surface seen in it does.
+TEST(Costmap, WhereASurfaceWasSeenTheFootprintsDistanceToItIsExact) {
+  RollingCostmap map({}, chair_footprint());
+  const Eigen::Vector2d hit(1.004, 0.046);  // near a corner of cell [1.00, 1.05) x [0, 0.05)
+  map.set_occupied(hit, true);
+  map.set_occupied({2.5, 2.5}, true);       // far from the chair
+  map.refresh();
+  // The chair's front edge (x + 0.495) 6.4 cm before the point, then 3.4 cm.
+  for (const double x : {0.445, 0.475}) {
+    const Pose at(x, 0.0, 0.0);
+    const auto near = map.surface_points_near(at, 0.1);
+    ASSERT_EQ(near.size(), 1u) << x;  // the far one is left out
+    EXPECT_NEAR(near[0].x(), hit.x(), 1e-6);
+    EXPECT_NEAR(near[0].y(), hit.y(), 1e-6);
+    EXPECT_NEAR(map.footprint_distance_m(at, near), hit.x() - (x + 0.495), 1e-6) << x;
+  }
+  // Sliding sideways past the point, 3.4 cm before it: the cells' clearance stays the same while
+  // the exact distance grows once the corner has passed it.
+  const Pose beside(0.475, 0.0, 0.0), corner(0.475, -0.25, 0.0), past(0.475, -0.30, 0.0);
+  EXPECT_DOUBLE_EQ(map.footprint_clearance_m(beside), map.footprint_clearance_m(corner));
+  EXPECT_DOUBLE_EQ(map.footprint_clearance_m(beside), map.footprint_clearance_m(past));
+  EXPECT_NEAR(map.footprint_distance_m(corner, {hit}), 0.034, 1e-6);  // the left side at y = 0.055: the point still before the front edge
+  EXPECT_NEAR(map.footprint_distance_m(past, {hit}), std::hypot(0.034, hit.y() - (-0.30 + 0.305)), 1e-6);
+  // Inside the polygon: 0; no points: infinity; none within reach: an empty list.
+  EXPECT_EQ(map.footprint_distance_m(Pose(0.6, 0.0, 0.0), {hit}), 0.0);
+  EXPECT_TRUE(std::isinf(map.footprint_distance_m(beside, {})));
+  EXPECT_TRUE(map.surface_points_near(Pose(-1.0, 0.0, 0.0), 0.1).empty());
+}
+
 TEST(Costmap, ThePolygonFitsAnEightyTwoCentimetreDoorACircleWouldNot) {
   RollingCostmap map({}, chair_footprint());
   // A wall along y at x = 1.5 with a 0.82 m opening centred on y = 0.
