@@ -1,9 +1,9 @@
 #include "stack/mapping/costmap.h"
 
 #include <algorithm>
-#include <limits>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>

@@ -119,7 +119,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   const double clearance_now = costmap.footprint_clearance_m(pose);
   // (Not where it touches: clearance 0 cannot tell touching from overlapping.)
   const bool escaping = p.escape_gain_m > 0.0 && clearance_now > 0.0 && clearance_now <= costmap.params().margin_m;
-  // ... and by the exact distance to where the surfaces near it were seen (escape_exact_m;
+  // ... and by the exact distance to where the surfaces near it now were seen (escape_exact_m;
   // paper_00142 of closed-loop seed 9 slid on at 0.4 m/s with its outline one cell from a leaf's
   // end and touched it with a drive wheel: the leaf's last 4.5 cm were never hit).
   std::vector<Eigen::Vector2d> near;
@@ -128,6 +128,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
     near = costmap.surface_points_near(pose, p.escape_exact_m + costmap.params().resolution_m);
     exact_floor = std::min(costmap.footprint_distance_m(pose, near), p.escape_exact_m) - 1e-4;
   }
+
   PlanResult best;
   best.cost = std::numeric_limits<double>::infinity();
   VelocityCommand best_cmd;

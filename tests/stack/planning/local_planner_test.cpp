@@ -133,6 +133,42 @@ TEST(LocalPlanner, EasesOutOfTheMarginItStandsInWithoutComingNearer) {
   EXPECT_TRUE(drive(start, map, wall, LocalPlanner{off}).stuck);
 }
 
+// paper_00142 of closed-loop seed 9, on a map: one point seen beside the chair's left rear
+// corner (a leaf's end), within the margin by the cells' distances. The door lies to the right, so
+// the chair wants to turn right, which swings its rear towards the point. By the cells alone the
+// outline may slide along the next cell, "no nearer", to millimetres from the point; judged also
+// by the exact distance to it (escape_exact_m), the escape never comes nearer it than it is.
+TEST(LocalPlanner, AnEscapeComesNoNearerWhereASurfaceWasSeenThanItIs) {
+  RollingCostmap map({}, chair_footprint());
+  const Eigen::Vector2d leaf_end(-0.45, 0.352);
+  map.set_occupied(leaf_end, true);
+  map.refresh();
+  const Pose start(0.0, 0.0, 0.0);
+  const double now = map.footprint_clearance_m(start);
+  ASSERT_GT(now, 0.0);
+  ASSERT_LE(now, map.params().margin_m);  // escaping
+  const double exact_now = map.footprint_distance_m(start, {leaf_end});
+  ASSERT_NEAR(exact_now, 0.047, 1e-3);
+  const DoorPath path = make_door_path({3.0, -1.2}, 0.0, 0.9, start.translation_m, {});
+  const auto nearest_along = [&](const PlanResult& r) {
+    double d = 1e9;
+    for (const Pose& q : r.trajectory) d = std::min(d, map.footprint_distance_m(q, {leaf_end}));
+    return d;
+  };
+
+  LocalPlannerParams cells_only;
+  cells_only.escape_exact_m = 0.0;
+  const PlanResult slid = LocalPlanner{cells_only}.plan(map, path, start, {});
+  ASSERT_TRUE(slid.valid);
+  EXPECT_LT(slid.command.w_rps, 0.0);  // turning right, towards the door
+  EXPECT_LT(nearest_along(slid), exact_now - 0.01);
+
+  const PlanResult kept = LocalPlanner{}.plan(map, path, start, {});
+  ASSERT_TRUE(kept.valid);
+  EXPECT_GE(nearest_along(kept), exact_now - 1e-3);
+  for (const Pose& q : kept.trajectory) EXPECT_GE(map.footprint_clearance_m(q), now);
+}
+
 // Escaping never admits a way on past something in front: boxed in ahead, it stops.
 TEST(LocalPlanner, DoesNotEscapeIntoWhatStandsAhead) {
   RollingCostmap map({}, chair_footprint());
