@@ -103,6 +103,30 @@ void BM_LocalPlanBraking(benchmark::State& state) {
 }
 BENCHMARK(BM_LocalPlanBraking)->Unit(benchmark::kMillisecond);
 
+// An escaping cycle: at 0.3 m/s, a leaf's end seen beside the chair's left drive wheel within the
+// costmap's margin, the door ahead to the right; every trajectory is checked every centimetre,
+// by the cells and (Arg 1, escape_exact_m) by the exact distance to where the leaf was seen.
+void BM_LocalPlanEscaping(benchmark::State& state) {
+  RollingCostmap map = doorway_map();
+  for (double x = -1.0; x <= 0.1; x += 0.05) map.set_occupied({x, 0.352}, true);  // a leaf, ending beside the drive wheel
+  map.refresh();
+  LocalPlannerParams params;
+  if (state.range(0) == 0) params.escape_exact_m = 0.0;
+  const LocalPlanner planner(params);
+  const DoorPath path = make_door_path({2.0, -0.3}, 0.0, 0.9, {0.0, 0.0}, {});
+  const Pose pose(0.0, 0.0, 0.0);
+  const double clearance = map.footprint_clearance_m(pose);
+  if (!(clearance > 0.0 && clearance <= map.params().margin_m)) state.SkipWithError("not an escaping cycle");
+  int trajectories = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.plan(map, path, pose, {0.3, 0.0});
+    trajectories = r.evaluated;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["trajectories"] = trajectories;
+}
+BENCHMARK(BM_LocalPlanEscaping)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 void BM_CostmapUpdatePlusPlan(benchmark::State& state) {
   RollingCostmap map({}, chair().footprint);
   const ObstacleScan scan = doorway_scan();

@@ -124,6 +124,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
   // end and touched it with a drive wheel: the leaf's last 4.5 cm were never hit).
   std::vector<Eigen::Vector2d> near;
   double exact_floor = 0.0;
+  const double cell_diagonal = std::sqrt(2.0) * costmap.params().resolution_m;
   if (escaping && p.escape_exact_m > 0.0) {
     near = costmap.surface_points_near(pose, p.escape_exact_m + costmap.params().resolution_m);
     exact_floor = std::min(costmap.footprint_distance_m(pose, near), p.escape_exact_m) - 1e-4;
@@ -187,8 +188,9 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
       for (int k = 0; k < fine && !discarded; ++k) {
         move(f, s, w, k * fdt, fdt);
         const double d = costmap.footprint_clearance_m(f);
+        // (The exact distance is at least the cells' less a cell's diagonal: no need to look.)
         discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m) ||
-                    costmap.footprint_distance_m(f, near) < exact_floor;
+                    (d - cell_diagonal < exact_floor && costmap.footprint_distance_m(f, near) < exact_floor);
       }
     } else {
       for (int k = 0; k < steps; ++k) {

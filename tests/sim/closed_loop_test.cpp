@@ -261,12 +261,26 @@ TEST(ClosedLoop, AChairStoppedAtAJambBacksOffAndGoesThrough) {
 // to the leaf's end, where it stopped (for good, before a stopped traversal's door was offered
 // again). With the leaf on the straight way to the carrot, the planner steers by the route guide
 // round its end instead, and the chair goes through at the first press. (A user who presses
-// again, or backs off, now gets through without the detour too: one press here.)
+// again, or backs off, now gets through without the detour too: one press here.) Since an escape
+// from the costmap's margin keeps 6.5 cm off where a leaf's end was seen (escape_exact_m),
+// paper_00531 stops there at the first press, untouched; the user backs off, presses again, and
+// it goes through.
 TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   for (const int index : {128, 531}) {
     ASSERT_EQ(worlds::generate_scenario(worlds::Profile::kPaper, 3, index).door.type, worlds::DoorType::kHinged) << index;
-    expect_stopped_without_and_through_with(3, index, [](EpisodeParams& p) { p.stack.route.enabled = false; }, one_press());
   }
+  expect_stopped_without_and_through_with(3, 128, [](EpisodeParams& p) { p.stack.route.enabled = false; }, one_press());
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 531);
+  EpisodeParams no_route = one_press();
+  no_route.stack.route.enabled = false;
+  EXPECT_EQ(run_episode(s, chair(), no_route).outcome, Outcome::kStoppedBlocked);
+  const EpisodeResult first = run_episode(s, chair(), one_press());
+  EXPECT_EQ(first.outcome, Outcome::kStoppedBlocked) << first.detail;
+  EXPECT_EQ(first.contacts, 0) << first.detail;
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_EQ(r.backed_off, 1) << r.detail;
 }
 
 // paper_00438 of seed 3: at 0.3-0.4 m/s, the chair's side a few centimetres from a leaf's end

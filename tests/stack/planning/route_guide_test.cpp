@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -30,8 +31,8 @@ struct Outcome {
 };
 
 // Closed loop on a kinematic unicycle, steered by the centreline terms, or by the route guide.
-Outcome drive(Pose q, const RollingCostmap& map, const Scene& scene, bool guided) {
-  const LocalPlanner planner;
+Outcome drive(Pose q, const RollingCostmap& map, const Scene& scene, bool guided, const LocalPlannerParams& params = {}) {
+  const LocalPlanner planner(params);
   const Polygon2 fp = chair_footprint();
   VelocityCommand cur;
   Outcome o;
@@ -115,11 +116,24 @@ TEST(LocalPlanner, GoesRoundALeafsEndByTheRouteGuideWhereTheCentrelineLeavesItSt
     const Pose start(-1.6, y, 0.0);
     ASSERT_FALSE(map.footprint_collides(start));
     const Outcome plain = drive(start, map, scene, false);
-    const Outcome guided = drive(start, map, scene, true);
     EXPECT_TRUE(plain.stuck) << "y " << y;
     EXPECT_FALSE(plain.collided) << "y " << y;
-    EXPECT_TRUE(guided.reached) << "y " << y << (guided.stuck ? ": no admissible trajectory" : ": timed out");
-    EXPECT_FALSE(guided.collided) << "y " << y;
+    // From y = 0.45 the way round passes the leaf's end nearer than escape_exact_m (6.5 cm) to
+    // where it is drawn, escaping the cells' margin all the way: the chair stops 6.5 cm from it,
+    // untouched. Judged by the cells alone it goes round (paper_00531 of seed 3 in the closed
+    // loop, the same; there the user backs off and presses again).
+    LocalPlannerParams cells_only;
+    cells_only.escape_exact_m = 0.0;
+    for (const bool exact : {false, true}) {
+      const Outcome guided = drive(start, map, scene, true, exact ? LocalPlannerParams{} : cells_only);
+      const std::string what = std::string(exact ? "" : "cells only, ") + "y " + std::to_string(y);
+      EXPECT_FALSE(guided.collided) << what;
+      if (exact && y == 0.45) {
+        EXPECT_TRUE(guided.stuck) << what;
+      } else {
+        EXPECT_TRUE(guided.reached) << what << (guided.stuck ? ": no admissible trajectory" : ": timed out");
+      }
+    }
   }
 }
 
