@@ -74,7 +74,8 @@ void load(ParamReader& r, CostmapParams& p) {
            "must be in 1..max_log_odds");
 }
 
-RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& footprint) : params_(params), footprint_(footprint) {
+RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& footprint)
+    : params_(params), footprint_(footprint), footprint_box_(footprint.bounds()) {
   n_ = static_cast<int>(std::lround(params_.size_m / params_.resolution_m));
   assert(n_ >= 10 && !footprint.empty());
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
@@ -356,6 +357,18 @@ double RollingCostmap::footprint_distance_m(const Transform2<frame::Odom, frame:
     best = std::min(best, footprint_.boundary_distance_m(q));
   }
   return best;
+}
+
+bool RollingCostmap::footprint_within_m(const Transform2<frame::Odom, frame::Vehicle>& pose,
+                                        const std::vector<Eigen::Vector2d>& points, double d) const {
+  const auto inv = pose.inverse();
+  for (const Eigen::Vector2d& p : points) {
+    const Eigen::Vector2d q = inv * p;
+    const Eigen::Vector2d out = (footprint_box_.min_m - q).cwiseMax(q - footprint_box_.max_m).cwiseMax(0.0);
+    if (out.squaredNorm() >= d * d) continue;  // the box holds the polygon: at least as far from it
+    if (footprint_.contains(q) || footprint_.boundary_distance_m(q) < d) return true;
+  }
+  return false;
 }
 
 bool RollingCostmap::footprint_collides(const Transform2<frame::Odom, frame::Vehicle>& pose) const {

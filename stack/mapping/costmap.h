@@ -109,6 +109,9 @@ class RollingCostmap {
   // The exact distance from the footprint polygon at pose to the nearest of points (odometry
   // frame), 0 if one is inside it; infinity if there are none.
   double footprint_distance_m(const Transform2<frame::Odom, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& points) const;
+  // Whether one of points is nearer the footprint polygon at pose than d (or inside it): the same
+  // test, stopping at the first, and skipping the points the footprint's bounding box is that far from.
+  bool footprint_within_m(const Transform2<frame::Odom, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& points, double d) const;
 
   const CostmapParams& params() const { return params_; }
   int cells() const { return n_; }
@@ -146,6 +149,7 @@ class RollingCostmap {
   mutable std::vector<float> distance_m_;
   mutable std::vector<std::uint8_t> free_mask_, transformed_mask_;
   Polygon2 footprint_;                  // vehicle frame
+  AxisBox2 footprint_box_;              // its bounds
   std::vector<Eigen::Vector2d> outline_;
   std::vector<float> outline_x_, outline_y_;  // outline_ as floats, padded to a multiple of 8 (footprint_clearance_m)
   std::vector<Eigen::Vector2d> under_;  // vehicle frame: points a cell or more inside the footprint, every half cell

@@ -190,7 +190,7 @@ PlanResult LocalPlanner::plan(const RollingCostmap& costmap, const DoorPath& pat
         const double d = costmap.footprint_clearance_m(f);
         // (The exact distance is at least the cells' less a cell's diagonal: no need to look.)
         discarded = d < clearance_now || (k + 1 == fine && d < clearance_now + p.escape_gain_m) ||
-                    (d - cell_diagonal < exact_floor && costmap.footprint_distance_m(f, near) < exact_floor);
+                    (d - cell_diagonal < exact_floor && costmap.footprint_within_m(f, near, exact_floor));
       }
     } else {
       for (int k = 0; k < steps; ++k) {

@@ -203,6 +203,11 @@ TEST(Costmap, WhereASurfaceWasSeenTheFootprintsDistanceToItIsExact) {
   EXPECT_DOUBLE_EQ(map.footprint_clearance_m(beside), map.footprint_clearance_m(past));
   EXPECT_NEAR(map.footprint_distance_m(corner, {hit}), 0.034, 1e-6);  // the left side at y = 0.055: the point still before the front edge
   EXPECT_NEAR(map.footprint_distance_m(past, {hit}), std::hypot(0.034, hit.y() - (-0.30 + 0.305)), 1e-6);
+  // The same as a test against a distance, stopping at the first point nearer.
+  EXPECT_TRUE(map.footprint_within_m(corner, {{2.5, 2.5}, hit}, 0.035));
+  EXPECT_FALSE(map.footprint_within_m(corner, {{2.5, 2.5}, hit}, 0.033));
+  EXPECT_TRUE(map.footprint_within_m(Pose(0.6, 0.0, 0.0), {hit}, 1e-3));  // inside
+  EXPECT_FALSE(map.footprint_within_m(beside, {}, 1.0));
   // Inside the polygon: 0; no points: infinity; none within reach: an empty list.
   EXPECT_EQ(map.footprint_distance_m(Pose(0.6, 0.0, 0.0), {hit}), 0.0);
   EXPECT_TRUE(std::isinf(map.footprint_distance_m(beside, {})));
