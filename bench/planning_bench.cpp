@@ -85,6 +85,18 @@ void BM_LocalPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_LocalPlan)->Unit(benchmark::kMillisecond);
 
+// One planning cycle from pose at velocity now, again and again; how many trajectories it scored.
+void time_plans(benchmark::State& state, const LocalPlanner& planner, const RollingCostmap& map, const DoorPath& path,
+                const Pose& pose, const VelocityCommand& now) {
+  int trajectories = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.plan(map, path, pose, now);
+    trajectories = r.evaluated;
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["trajectories"] = trajectories;
+}
+
 // A braking cycle (brake_fallback): at 0.4 m/s towards the wall beside the opening, every arc of
 // the window runs into it, and the window's turns are tried again braking to v_min_mps.
 void BM_LocalPlanBraking(benchmark::State& state) {
@@ -93,13 +105,7 @@ void BM_LocalPlanBraking(benchmark::State& state) {
   const DoorPath path = make_door_path({2.0, 0.0}, 0.0, 0.9, {1.0, 1.0}, {});
   const Pose pose(1.0, 1.0, 0.0);
   if (!planner.plan(map, path, pose, {0.4, 0.0}).braking) state.SkipWithError("not a braking cycle");
-  int trajectories = 0;
-  for (auto _ : state) {
-    const PlanResult r = planner.plan(map, path, pose, {0.4, 0.0});
-    trajectories = r.evaluated;
-    benchmark::DoNotOptimize(r.cost);
-  }
-  state.counters["trajectories"] = trajectories;
+  time_plans(state, planner, map, path, pose, {0.4, 0.0});
 }
 BENCHMARK(BM_LocalPlanBraking)->Unit(benchmark::kMillisecond);
 
@@ -117,13 +123,7 @@ void BM_LocalPlanEscaping(benchmark::State& state) {
   const Pose pose(0.0, 0.0, 0.0);
   const double clearance = map.footprint_clearance_m(pose);
   if (!(clearance > 0.0 && clearance <= map.params().margin_m)) state.SkipWithError("not an escaping cycle");
-  int trajectories = 0;
-  for (auto _ : state) {
-    const PlanResult r = planner.plan(map, path, pose, {0.3, 0.0});
-    trajectories = r.evaluated;
-    benchmark::DoNotOptimize(r.cost);
-  }
-  state.counters["trajectories"] = trajectories;
+  time_plans(state, planner, map, path, pose, {0.3, 0.0});
 }
 BENCHMARK(BM_LocalPlanEscaping)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
