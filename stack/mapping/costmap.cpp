@@ -327,6 +327,10 @@ double RollingCostmap::footprint_clearance_m(const Transform2<frame::Odom, frame
   return std::max(static_cast<double>(best) - 0.5 * params_.resolution_m, 0.0);
 }
 
+double RollingCostmap::footprint_distance_vehicle_m(const Eigen::Vector2d& q) const {
+  return footprint_.contains(q) ? 0.0 : footprint_.boundary_distance_m(q);
+}
+
 std::vector<Eigen::Vector2d> RollingCostmap::surface_points_near(const Transform2<frame::Odom, frame::Vehicle>& pose,
                                                                   double within_m) const {
   const AxisBox2 box = footprint_.transformed(pose).bounds();
@@ -340,8 +344,7 @@ std::vector<Eigen::Vector2d> RollingCostmap::surface_points_near(const Transform
       const auto i = static_cast<std::size_t>(index(ix, iy));
       if (!occupied(i)) continue;
       const Eigen::Vector2d p = origin_m_ + r * (Eigen::Vector2d(ix, iy) + hit_at_[i].cast<double>());
-      const Eigen::Vector2d q = inv * p;
-      if (footprint_.contains(q) || footprint_.boundary_distance_m(q) < within_m) out.push_back(p);
+      if (footprint_distance_vehicle_m(inv * p) < within_m) out.push_back(p);
     }
   }
   return out;
@@ -351,11 +354,7 @@ double RollingCostmap::footprint_distance_m(const Transform2<frame::Odom, frame:
                                             const std::vector<Eigen::Vector2d>& points) const {
   const auto inv = pose.inverse();
   double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector2d& p : points) {
-    const Eigen::Vector2d q = inv * p;
-    if (footprint_.contains(q)) return 0.0;
-    best = std::min(best, footprint_.boundary_distance_m(q));
-  }
+  for (const Eigen::Vector2d& p : points) best = std::min(best, footprint_distance_vehicle_m(inv * p));
   return best;
 }
 
@@ -366,7 +365,7 @@ bool RollingCostmap::footprint_within_m(const Transform2<frame::Odom, frame::Veh
     const Eigen::Vector2d q = inv * p;
     const Eigen::Vector2d out = (footprint_box_.min_m - q).cwiseMax(q - footprint_box_.max_m).cwiseMax(0.0);
     if (out.squaredNorm() >= d * d) continue;  // the box holds the polygon: at least as far from it
-    if (footprint_.contains(q) || footprint_.boundary_distance_m(q) < d) return true;
+    if (footprint_distance_vehicle_m(q) < d) return true;
   }
   return false;
 }

@@ -127,6 +127,8 @@ class RollingCostmap {
     Eigen::Vector2f from, to;  // the ray in continuous cell coordinates
   };
   int index(int ix, int iy) const { return iy * n_ + ix; }
+  // From the footprint polygon to q (vehicle frame): 0 inside it.
+  double footprint_distance_vehicle_m(const Eigen::Vector2d& q) const;
   bool occupied(std::size_t i) const { return seen_[i] && log_odds_[i] >= params_.occupied_log_odds; }
   bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
   void trace(const RayEnd& ray);
