@@ -221,7 +221,8 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         // Face the door while waiting: turn on the spot (no forward deflection).
         const double face = wrap_angle(std::atan2(to.y(), to.x()) - pose.yaw_rad);
         // ... unless that turn would swing the chair into something.
-        if (std::abs(face) > 0.15 && !gave_up_ && !turn_touches(pose, face > 0.0 ? 0.2 : -0.2)) {
+        const bool squarely = p_.line_up_after_s >= 0.0 && t - waiting_since_s_ > p_.line_up_after_s;
+        if (std::abs(face) > (squarely ? p_.face_squarely_rad : p_.face_rad) && !gave_up_ && !turn_touches(pose, face > 0.0 ? 0.2 : -0.2)) {
           if (head_array) {
             want_left = face > 0.0;
             want_right = face < 0.0;

@@ -47,6 +47,8 @@ void load(ParamReader& r, DoorLineParams& p) {
   r.field("max_angle_rad", p.max_angle_rad);
   r.field("max_run_angle_rad", p.max_run_angle_rad);
   r.field("hinge_depth_m", p.hinge_depth_m);
+  r.field("max_run_gap_m", p.max_run_gap_m);
+  r.ensure(p.max_run_gap_m > 0.0, "max_run_gap_m", "must be positive");
   r.ensure(p.hinge_depth_m >= 0.0, "hinge_depth_m", "must not be negative");
   r.ensure(p.min_inliers >= 2, "min_inliers", "must be at least 2");
   r.ensure(p.tolerance_m > 0.0, "tolerance_m", "must be positive");
@@ -275,7 +277,7 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   const double max_sin = std::sin(p.max_run_angle_rad);
   const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.tolerance_m + p.tolerance_k * xy.x(); };
   // A line's support: on each side, the inliers of its longest run along the boundaries (two
-  // outliers in a row end a run), if that run is at least min_run_m long and runs along the line
+  // outliers in a row end a run, and so does a stretch of max_run_gap_m with no boundary), if that run is at least min_run_m long and runs along the line
   // (within max_run_angle_rad). A wall is such a run; a line that merely crosses a leaf, clutter or
   // a wall at an angle picks up a band-width's worth of it, running across the line. `member`
   // (optional) marks the supporting points.
@@ -283,13 +285,15 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
                            int* per_side = nullptr) {
     int total = 0;
     for (int side = 0; side < 2; ++side) {
-      std::size_t run_begin = 0, best_begin = 0, best_end = 0;
+      std::size_t run_begin = 0, run_last = 0, best_begin = 0, best_end = 0;
       int run = 0, best_run = 0, misses = 0;
       for (std::size_t i = 0; i < pts.size(); ++i) {
         const Sample& s = pts[i];
         if (s.side != side) continue;
         if (std::abs((s.xy - a).dot(normal)) < tolerance(s.xy)) {
+          if (run > 0 && (s.xy - pts[run_last].xy).norm() > p.max_run_gap_m) run = 0;  // across an opening
           if (run == 0) run_begin = i;
+          run_last = i;
           ++run;
           misses = 0;
           const Eigen::Vector2d chord = s.xy - pts[run_begin].xy;
@@ -497,7 +501,8 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
 std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const HistogramParams& p) {
   // A jamb pair of an ADA door at up to 45 deg lies within this depth of each other.
   constexpr double kMaxJambDepthDifference_m = 1.3;
-  constexpr double kMinFirstPassWidth_m = 0.5;  // no door is narrower (the ADA minimum is 0.82 m)
+  constexpr double kMinFirstPassWidth_m = 0.5;  // no door is narrower (the ADA minimum is 0.82 m) ...
+  constexpr double kMaxFirstPassWidth_m = 1.8;  // ... or wider (the ADA maximum is 1.62 m)
   std::vector<DoorwayGap> gaps;
   const auto n = c.size();
   // Each jamb: the median depth of the valid columns beside the opening, on the edge column's ray.
@@ -550,8 +555,10 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
     if (right >= n) break;  // the opening runs off the image: its other side is not seen
     // A jamb whose first-pass opening is too narrow to be a door's (the end of what is seen through
     // the opening beside a leaf swung in, paired with the other jamb) may still be one side of a
-    // door in the second pass.
-    if (add(left, right, false) >= kMinFirstPassWidth_m) {
+    // door in the second pass; so may one whose opening is too wide (a leaf swung in along the
+    // other jamb, seen from the side, recedes from it in steps too small for a jamb, and the
+    // opening runs on along the wall past it to whatever stands nearer).
+    if (const double w = add(left, right, false); w >= kMinFirstPassWidth_m && w <= kMaxFirstPassWidth_m) {
       stepped_left.push_back(left);
       stepped_right.push_back(right);
     }
@@ -569,7 +576,7 @@ std::vector<DoorwayGap> find_gaps(const std::vector<ColumnBoundary>& c, const Hi
   // stepped jamb, walking across the opening, it ends at the first boundary a
   // jump nearer than the deepest seen through it (on the leaf); refine_to_door_line
   // then walks along the wall line to the jamb. Both directions; starts the first
-  // pass used for an opening a door's width are skipped, and so is a gap whose jambs
+  // pass used for an opening of a door's width (0.5-1.8 m) are skipped, and so is a gap whose jambs
   // do not both end on a wall line, or that settles on known jambs.
   const auto stepped = [](const std::vector<std::size_t>& v, std::size_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
   for (const int dir : {-1, +1}) {

@@ -32,6 +32,12 @@ struct DoorLineParams {
   // line crossing the wall beside one jamb and the far wall of a corridor behind the other at 40 deg
   // and 12 deg picks up a band-width's run of each, but across it.
   double max_run_angle_rad{0.26};  // 15 deg
+  // A run of inliers ends where two in a row lie farther apart than this: a line through the
+  // reveals of both jambs, seen across the opening close to the chair, has inliers on both with
+  // nothing seen between them but the room past the sensors' range. More than the band between
+  // the two sensors' views that a wall close to the chair crosses (up to 0.35 m at 1-1.5 m),
+  // less than the first pass's narrowest opening.
+  double max_run_gap_m{0.5};
   // A leaf swung in (away from the chair) hangs from the wall's far face, at least this far behind
   // the door line (the wall's near face): the thinnest wall expected. A leaf's face fitted behind
   // the line is run on to this depth, not to the line, where the hinge would be.

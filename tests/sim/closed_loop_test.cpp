@@ -189,6 +189,24 @@ TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
   EXPECT_NE(to_json(r).find("\"lined_up\":true"), std::string::npos);
 }
 
+// paper_00488 of closed-loop seed 11: a 1.6 m doorway, no door. The user stopped 1.5 m out, 0.23 m
+// off its normal (too little to line up) and 8 deg off facing its centre, which it took for facing
+// it; the chair's view is 66 deg wide, the door and the wall beside it 62 deg from there, and the
+// left jamb's wall lay out of view: no door could be seen, and the user gave up. Still shown no
+// icon after 3 s, the user now turns squarely to the door, and is offered it.
+TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 488);
+  EpisodeParams loose = calibrated();
+  loose.user.face_squarely_rad = loose.user.face_rad;
+  const EpisodeResult waited = run_episode(s, chair(), loose);
+  EXPECT_EQ(waited.outcome, Outcome::kNeverDetected) << waited.detail;
+  EXPECT_FALSE(waited.lined_up);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_FALSE(r.lined_up);
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+}
+
 // Two episodes of the 1,000-door run where the simulated user stood stuck until it gave up, and
 // a person would back off and try again (checked with back-offs turned off). paper_00410: the
 // user drove up behind the free end of a leaf swung towards the chair, and every press stopped at

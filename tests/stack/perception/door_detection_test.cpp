@@ -330,6 +330,48 @@ TEST(DoorDetection, ASideWallSeenAtAGrazingAngleIsNoDoorWall) {
   }
 }
 
+TEST(DoorDetection, ALineThroughBothRevealsAcrossTheOpeningIsNoDoorLine) {
+  // negatives_00174 of seed 71: a 0.79 m doorway, no door, seen from 0.85 m out through the chair's
+  // LUTs. The wall beside the left jamb is out of view; its reveal fills the image's edge, and the
+  // right reveal shows through the opening. A line from the left reveal's far end to the right
+  // jamb's front corner had inliers on both reveals, with nothing seen between them but the room
+  // past the sensor's range, and counted as one run along it: the door line of a "door" between
+  // the back of one jamb and the front of the other, 0.83 m across. A run now ends where two of
+  // its inliers lie farther apart than max_run_gap_m.
+  const worlds::Scenario s = approached(worlds::generate_scenario(worlds::Profile::kNegatives, 71, 174), 0.45);
+  ASSERT_LT(s.clear_width_m(), worlds::kAdaMinWidth_m);
+  HistogramParams bridging;
+  bridging.door_line.max_run_gap_m = 1e9;
+  const Seen bridged = look(s, "carmine-1.09", 2, {}, bridging, true);
+  ASSERT_TRUE(bridged.door.has_value()) << "the case no longer arises";
+  EXPECT_GT(bridged.door->width_m, worlds::kAdaMinWidth_m);
+  const Seen seen = look(s, "carmine-1.09", 2, {}, {}, true);
+  EXPECT_FALSE(seen.door.has_value()) << why(seen);
+  // The opening is still found, between the jambs' front corners, and is too narrow.
+  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(), [&](const DoorCandidate& c) {
+    return c.rejection == DoorRejection::kTooNarrow && std::abs(c.door.width_m - s.clear_width_m()) < 0.02;
+  })) << why(seen);
+}
+
+TEST(DoorDetection, ALeafSwungInSeenFromTheSideDoesNotRunTheOpeningOnAlongTheWall) {
+  // paper_00188 of seed 81 from its start, 2.93 m out and 22 deg off, through the chair's LUTs: the
+  // leaf, hinged right and swung in to 92 deg, is seen from the left along its face, receding from
+  // 3.8 to 2.9 m in steps of 5 cm, none a jamb's. The first pass's walk across the opening ran on
+  // past it along the wall to a cabinet: 1.82 m, "wide". That jamb was then never tried from again,
+  // as if it had found its door; a first-pass opening wider than a door's (1.8 m) no longer counts,
+  // and the second pass ends the opening on the leaf.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 81, 188);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s, "carmine-1.09", 0, {}, {}, true);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(),
+                          [](const DoorCandidate& c) { return c.rejection == DoorRejection::kTooWide; }))
+      << "the wide opening along the wall is still found (and rejected): " << why(seen);
+}
+
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   // Never offered either: a 1.54 m door whose leaf, swung into the room at 104 deg, is seen from
   // 1.5 m out and 20 deg off; the wall beside it is out of view. The jamb was the leaf's end moved

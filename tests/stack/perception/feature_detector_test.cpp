@@ -296,6 +296,14 @@ TEST(FeatureDetector, ParamsLoadStrictly) {
   EXPECT_DOUBLE_EQ(h.door_line.hinge_depth_m, 0.15);
   ParamReader negative = ParamReader::from_string("door_line:\n  hinge_depth_m: -0.1\n", "copilot.yaml");
   EXPECT_THROW(load(negative, h), ParamError);
+  // A run's longest stretch with no inlier: read, and positive.
+  HistogramParams g;
+  ParamReader gap = ParamReader::from_string("door_line:\n  max_run_gap_m: 0.7\n", "copilot.yaml");
+  load(gap, g);
+  gap.finish();
+  EXPECT_DOUBLE_EQ(g.door_line.max_run_gap_m, 0.7);
+  ParamReader zero = ParamReader::from_string("door_line:\n  max_run_gap_m: 0\n", "copilot.yaml");
+  EXPECT_THROW(load(zero, g), ParamError);
 }
 
 }  // namespace
