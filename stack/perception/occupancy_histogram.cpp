@@ -21,12 +21,20 @@ namespace {
 class JambWalk {
  public:
   enum class Step { kWithin, kStray, kEnd };
+  // past_jamb: the walk starts past the jamb's own column (the stop or reveal), as the wall's
+  // direction beside it is measured; there a look past the jamb's edge, first, is skipped too.
+  explicit JambWalk(bool past_jamb = false) : past_jamb_(past_jamb) {}
   // The next valid boundary of the walk, within the run or past it.
   Step next(bool within_run) {
+    const bool first = within_ == 0 && strays_ == 0;
     if (within_run) {
       strays_ = 0;
       ++within_;
       return Step::kWithin;
+    }
+    if (first && past_jamb_) {
+      ++strays_;
+      return Step::kStray;
     }
     return ++strays_ > kMaxStrays || within_ < kBeforeStray ? Step::kEnd : Step::kStray;
   }
@@ -34,6 +42,7 @@ class JambWalk {
  private:
   static constexpr int kMaxStrays = 1;
   static constexpr int kBeforeStray = 2;
+  bool past_jamb_;
   int strays_{0}, within_{0};
 };
 }  // namespace
@@ -478,7 +487,7 @@ Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& c, int edge, i
   Eigen::Vector2d farthest = from;
   bool reached = false;  // a boundary past half the run
   int n = 0;
-  JambWalk walk;
+  JambWalk walk(true);
   for (long k = static_cast<long>(edge) + step; k >= 0 && k < static_cast<long>(c.size()); k += step) {
     const ColumnBoundary& b = c[static_cast<std::size_t>(k)];
     if (!b.valid || b.sparse) continue;

@@ -170,7 +170,8 @@ bool refine_to_door_line(DoorwayGap& gap, const std::vector<ColumnBoundary>& col
 // zero if none lies farther than half of run_m, or fewer than five lie within
 // it. `end_column` (optional): the column of the last valid boundary within
 // run_m on that walk, -1 if none. Sparse boundaries (a leaf at a grazing angle) are no wall:
-// skipped.
+// skipped. The walk skips a lone boundary past the run once it has found two within it, and,
+// first, a look past the jamb's own column (its stop or reveal) to the room behind.
 // Shared by both detectors.
 Eigen::Vector2d wall_direction(const std::vector<ColumnBoundary>& columns, int edge, int step,
                                const Eigen::Vector2d& from, double run_m, int* end_column = nullptr);

@@ -372,6 +372,21 @@ TEST(DoorDetection, ALeafSwungInSeenFromTheSideDoesNotRunTheOpeningOnAlongTheWal
       << "the wide opening along the wall is still found (and rejected): " << why(seen);
 }
 
+TEST(DoorDetection, ALookPastTheJambsEdgeDoesNotHideTheWallBesideIt) {
+  // paper_00543 of seed 81 from 2.1 m out, 2 deg off, through the chair's LUTs: its leaf, hinged
+  // right and swung out past square, hides the wall beside the right jamb; beside the left one, the
+  // jamb's reveal is one column and the next shows the room past its edge, then the wall. Measuring
+  // the wall's run beside the jamb, the walk ended at that look ("no wall" on either side); it
+  // starts past the jamb's own column, and a first look there is skipped.
+  const worlds::Scenario s = approached(worlds::generate_scenario(worlds::Profile::kPaper, 81, 543), 0.7);
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  const Seen seen = look(s, "carmine-1.09", 1, {}, {}, true);
+  ASSERT_TRUE(seen.door.has_value()) << why(seen);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+}
+
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   // Never offered either: a 1.54 m door whose leaf, swung into the room at 104 deg, is seen from
   // 1.5 m out and 20 deg off; the wall beside it is out of view. The jamb was the leaf's end moved
