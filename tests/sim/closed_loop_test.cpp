@@ -191,9 +191,9 @@ TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
 
 // paper_00488 of closed-loop seed 11: a 1.6 m doorway, no door. The user stopped 1.5 m out, 0.23 m
 // off its normal (too little to line up) and 8 deg off facing its centre, which it took for facing
-// it; the chair's view is 66 deg wide, the door and the wall beside it 62 deg from there, and the
-// left jamb's wall lay out of view: no door could be seen, and the user gave up. Still shown no
-// icon after 3 s, the user now turns squarely to the door, and is offered it.
+// it; the chair's view is 66 deg wide, the door and 15 cm of wall beside each jamb about 64 deg
+// from there, and the left jamb's wall lay out of view: no door could be seen, and the user gave
+// up. Still shown no icon after 3 s, the user now turns squarely to the door, and is offered it.
 TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 488);
   EpisodeParams loose = calibrated();
