@@ -67,15 +67,22 @@ Seen look(const worlds::Scenario& s, const char* preset = "carmine-1.09", std::u
   return seen;
 }
 
+// A door was found in `seen` of scenario s, at the clear opening's width and lateral centre (within
+// tol_m); its centre is returned (world frame).
+Eigen::Vector2d expect_found_at_clear_opening(const Seen& seen, const worlds::Scenario& s, double tol_m,
+                                              const std::string& label) {
+  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
+  EXPECT_TRUE(seen.door.has_value()) << label << ":" << why(seen);
+  if (!seen.door) return Eigen::Vector2d::Constant(1e9);
+  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), tol_m) << label;
+  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
+  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), tol_m) << label;
+  return centre;
+}
+
 // The door found from the scenario's start pose, at the clear opening's width and centre (5 cm).
 void expect_clear_opening(const worlds::Scenario& s, const std::string& label) {
-  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-  const Seen seen = look(s);
-  ASSERT_TRUE(seen.door.has_value()) << label << ":" << why(seen);
-  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.05) << label;
-  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.05) << label;
-  EXPECT_NEAR(centre.x(), 0.0, 0.05) << label;
+  EXPECT_NEAR(expect_found_at_clear_opening(look(s), s, 0.05, label).x(), 0.0, 0.05) << label;
 }
 
 worlds::Scenario doorway(double width_m, double x, double y, double yaw_deg) {
@@ -361,12 +368,8 @@ TEST(DoorDetection, ALeafSwungInSeenFromTheSideDoesNotRunTheOpeningOnAlongTheWal
   // as if it had found its door; a first-pass opening wider than a door's (1.8 m) no longer counts,
   // and the second pass ends the opening on the leaf.
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 81, 188);
-  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
   const Seen seen = look(s, "carmine-1.09", 0, {}, {}, true);
-  ASSERT_TRUE(seen.door.has_value()) << why(seen);
-  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
-  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+  EXPECT_NEAR(expect_found_at_clear_opening(seen, s, 0.03, s.name).x(), 0.0, 0.05);
   EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(),
                           [](const DoorCandidate& c) { return c.rejection == DoorRejection::kTooWide; }))
       << "the wide opening along the wall is still found (and rejected): " << why(seen);
@@ -377,14 +380,10 @@ TEST(DoorDetection, ALookPastTheJambsEdgeDoesNotHideTheWallBesideIt) {
   // right and swung out past square, hides the wall beside the right jamb; beside the left one, the
   // jamb's reveal is one column and the next shows the room past its edge, then the wall. Measuring
   // the wall's run beside the jamb, the walk ended at that look ("no wall" on either side); it
-  // starts past the jamb's own column, and a first look there is skipped.
+  // starts past the jamb's own column, and a first look there is skipped. (The right jamb is placed
+  // on the leaf at its hinge, 17 cm in front of the wall: the door's centre lies 8 cm short of it.)
   const worlds::Scenario s = approached(worlds::generate_scenario(worlds::Profile::kPaper, 81, 543), 0.7);
-  const AxisBox2 clear = worlds::build_world(s).clear_opening.bounds();
-  const Seen seen = look(s, "carmine-1.09", 1, {}, {}, true);
-  ASSERT_TRUE(seen.door.has_value()) << why(seen);
-  EXPECT_NEAR(seen.door->width_m, clear.size_m().y(), 0.03);
-  const Eigen::Vector2d centre = seen.T_world_vehicle * seen.door->centre_m;
-  EXPECT_NEAR(centre.y(), 0.5 * (clear.min_m.y() + clear.max_m.y()), 0.03);
+  expect_found_at_clear_opening(look(s, "carmine-1.09", 1, {}, {}, true), s, 0.03, s.name);
 }
 
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
