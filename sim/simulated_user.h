@@ -35,7 +35,7 @@ struct SimulatedUserParams {
   // Waiting, the user turns on the spot until the door's centre lies within face_rad of dead
   // ahead; still waiting with no icon after line_up_after_s (if >= 0), squarely, within
   // face_squarely_rad, as a person would who sees nothing happen: a 1.6 m door 1.5 m out spans 56
-  // deg of the chair's 66 deg view, and 8 deg off its centre one jamb is out of it.
+  // deg of the chair's 65 deg view, and 8 deg off its centre one jamb is out of it.
   double face_rad{0.15};
   double face_squarely_rad{0.06};
   int max_presses{5};             // after that many stops the user gives up too

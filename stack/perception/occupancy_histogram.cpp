@@ -286,10 +286,11 @@ bool refine_to_door_line(DoorwayGap& g, const std::vector<ColumnBoundary>& c, co
   const double max_sin = std::sin(p.max_run_angle_rad);
   const auto tolerance = [&](const Eigen::Vector2d& xy) { return p.tolerance_m + p.tolerance_k * xy.x(); };
   // A line's support: on each side, the inliers of its longest run along the boundaries (two
-  // outliers in a row end a run, and so does a stretch of max_run_gap_m with no boundary), if that run is at least min_run_m long and runs along the line
-  // (within max_run_angle_rad). A wall is such a run; a line that merely crosses a leaf, clutter or
-  // a wall at an angle picks up a band-width's worth of it, running across the line. `member`
-  // (optional) marks the supporting points.
+  // outliers in a row end a run, and so do two inliers in a row more than max_run_gap_m apart), if
+  // that run is at least min_run_m long and runs along the line (within max_run_angle_rad). A wall
+  // is such a run; a line that merely crosses a leaf, clutter or a wall at an angle picks up a
+  // band-width's worth of it, running across the line. `member` (optional) marks the supporting
+  // points.
   const auto support = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& normal, std::vector<char>* member,
                            int* per_side = nullptr) {
     int total = 0;

@@ -35,8 +35,8 @@ struct DoorLineParams {
   // A run of inliers ends where two in a row lie farther apart than this: a line through the
   // reveals of both jambs, seen across the opening close to the chair, has inliers on both with
   // nothing seen between them but the room past the sensors' range. More than the band between
-  // the two sensors' views that a wall close to the chair crosses (up to 0.35 m at 1-1.5 m),
-  // less than the first pass's narrowest opening.
+  // the two sensors' views that a wall close to the chair crosses (about 0.3 m wide at their
+  // 0.5 m minimum range, closing 1.2 m out), less than the first pass's narrowest opening.
   double max_run_gap_m{0.5};
   // A leaf swung in (away from the chair) hangs from the wall's far face, at least this far behind
   // the door line (the wall's near face): the thinnest wall expected. A leaf's face fitted behind

@@ -171,6 +171,18 @@ TEST(ClosedLoop, TheUserSteersRoundALeafAndATableItSees) {
   }
 }
 
+// With the user's behaviour undone (`without`), no icon came and the user gave up without lining
+// up; with it (`with`), the chair goes through untouched. The second episode's result.
+EpisodeResult expect_no_icon_without(const worlds::Scenario& s, const EpisodeParams& without, const EpisodeParams& with) {
+  const EpisodeResult waited = run_episode(s, chair(), without);
+  EXPECT_EQ(waited.outcome, Outcome::kNeverDetected) << waited.detail;
+  EXPECT_FALSE(waited.lined_up);
+  const EpisodeResult r = run_episode(s, chair(), with);
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  return r;
+}
+
 // paper_00881 of the 1,000-door run: where its user waited, 1.6 m out and 25 deg off the door's
 // normal, the leaf swung towards the chair hides the left jamb (its face is seen edge-on and
 // returns nothing), so no door can be seen and the icon never came. A person would line up with
@@ -179,32 +191,21 @@ TEST(ClosedLoop, ShownNoIconTheUserLinesUpWithTheDoorAndWaitsAgain) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, 881);
   EpisodeParams stay = fast();
   stay.user.line_up_after_s = -1.0;
-  const EpisodeResult waited = run_episode(s, chair(), stay);
-  EXPECT_EQ(waited.outcome, Outcome::kNeverDetected) << waited.detail;
-  EXPECT_FALSE(waited.lined_up);
-  const EpisodeResult r = run_episode(s, chair(), fast());
+  const EpisodeResult r = expect_no_icon_without(s, stay, fast());
   EXPECT_TRUE(r.lined_up);
-  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
-  EXPECT_EQ(r.contacts, 0) << r.detail;
   EXPECT_NE(to_json(r).find("\"lined_up\":true"), std::string::npos);
 }
 
 // paper_00488 of closed-loop seed 11: a 1.6 m doorway, no door. The user stopped 1.5 m out, 0.23 m
 // off its normal (too little to line up) and 8 deg off facing its centre, which it took for facing
-// it; the chair's view is 66 deg wide, the door and 15 cm of wall beside each jamb about 64 deg
+// it; the chair's view is 65 deg wide, the door and 15 cm of wall beside each jamb about 64 deg
 // from there, and the left jamb's wall lay out of view: no door could be seen, and the user gave
 // up. Still shown no icon after 3 s, the user now turns squarely to the door, and is offered it.
 TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 488);
   EpisodeParams loose = calibrated();
   loose.user.face_squarely_rad = loose.user.face_rad;
-  const EpisodeResult waited = run_episode(s, chair(), loose);
-  EXPECT_EQ(waited.outcome, Outcome::kNeverDetected) << waited.detail;
-  EXPECT_FALSE(waited.lined_up);
-  const EpisodeResult r = run_episode(s, chair(), calibrated());
-  EXPECT_FALSE(r.lined_up);
-  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
-  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_FALSE(expect_no_icon_without(s, loose, calibrated()).lined_up);
 }
 
 // Two episodes of the 1,000-door run where the simulated user stood stuck until it gave up, and

@@ -289,21 +289,19 @@ TEST(FeatureDetector, ParamsLoadStrictly) {
         typo.finish();
       },
       ParamError);  // named: "copilot.yaml:2: sparse_surface.run_colums: unknown key"
-  // The door line's hinge depth: read, and never negative.
-  ParamReader hinge = ParamReader::from_string("door_line:\n  hinge_depth_m: 0.15\n", "copilot.yaml");
-  load(hinge, h);
-  hinge.finish();
-  EXPECT_DOUBLE_EQ(h.door_line.hinge_depth_m, 0.15);
-  ParamReader negative = ParamReader::from_string("door_line:\n  hinge_depth_m: -0.1\n", "copilot.yaml");
-  EXPECT_THROW(load(negative, h), ParamError);
-  // A run's longest stretch with no inlier: read, and positive.
-  HistogramParams g;
-  ParamReader gap = ParamReader::from_string("door_line:\n  max_run_gap_m: 0.7\n", "copilot.yaml");
-  load(gap, g);
-  gap.finish();
-  EXPECT_DOUBLE_EQ(g.door_line.max_run_gap_m, 0.7);
-  ParamReader zero = ParamReader::from_string("door_line:\n  max_run_gap_m: 0\n", "copilot.yaml");
-  EXPECT_THROW(load(zero, g), ParamError);
+  // The door line's hinge depth (never negative) and the gap between two inliers that ends a run
+  // (positive): read, and checked.
+  const auto door_line = [](const char* yaml) {
+    HistogramParams read;
+    ParamReader r = ParamReader::from_string(yaml, "copilot.yaml");
+    load(r, read);
+    r.finish();
+    return read.door_line;
+  };
+  EXPECT_DOUBLE_EQ(door_line("door_line:\n  hinge_depth_m: 0.15\n").hinge_depth_m, 0.15);
+  EXPECT_THROW(door_line("door_line:\n  hinge_depth_m: -0.1\n"), ParamError);
+  EXPECT_DOUBLE_EQ(door_line("door_line:\n  max_run_gap_m: 0.7\n").max_run_gap_m, 0.7);
+  EXPECT_THROW(door_line("door_line:\n  max_run_gap_m: 0\n"), ParamError);
 }
 
 }  // namespace
