@@ -29,7 +29,7 @@ double median_abs(std::vector<double> v) {
 }
 
 const char* rejection_name(DoorRejection r) {
-  static constexpr const char* kWhy[] = {"door", "narrow", "wide", "yaw", "blocked", "no wall", "unseen edge", "low jamb", "view edge"};
+  static constexpr const char* kWhy[] = {"door", "narrow", "wide", "yaw", "blocked", "no wall", "unseen edge", "low jamb", "view edge", "faded wall"};
   return kWhy[static_cast<int>(r)];
 }
 

@@ -237,7 +237,12 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         waiting_since_s_ = t;
       } else if (side != 0 && !lining_up_) {
         // Something in the way: slow right down and turn away from it, or the other way if that
-        // turn would swing the chair into something; if both would, stop.
+        // turn would swing the chair into something; if both would, stop. Where the heading it
+        // would like (towards the opening) is clear, it turns that way instead: a leaf swung
+        // towards it, in the way with its end, is passed on the opening's side, not walked round.
+        if (p_.pass_on_opening_side && std::abs(err) > 0.05 &&
+            obstacle_along(pose, pose.yaw_rad + std::clamp(err, -0.5, 0.5)) == 0)
+          side = err > 0.0 ? -1 : 1;
         const double away = side > 0 ? -0.2 : 0.2;  // yaw change of a turn away from it
         if (turn_touches(pose, away)) side = turn_touches(pose, -away) ? 0 : -side;
         if (head_array) {

@@ -46,8 +46,11 @@ struct SimulatedUserParams {
   double yield_side_m{0.8};       // ... and this far either side of the chair's centreline
   // Nor into furniture or a door leaf it can see: while the chair, driven on straight for up to
   // this far, would touch one, the user slows and turns away from it (towards the opening if it
-  // stands dead ahead).
+  // stands dead ahead). Where the heading it would like, towards the opening, is clear, it turns
+  // that way instead (pass_on_opening_side): a leaf swung towards it whose end is in the way is
+  // passed on the door's side, not walked round to the far side, where it hides the door.
   double avoid_ahead_m{0.6};
+  bool pass_on_opening_side{true};
   // Like a person, a joystick user whose chair is stuck backs straight off and tries again: when
   // the aid has stopped twice in a row with the path blocked, or when, waiting with no icon, the
   // user would line up with the door but the way there is not clear (then it lines up from where

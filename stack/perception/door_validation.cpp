@@ -37,6 +37,13 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.field("wall_end_columns", p.wall_end_columns);
   r.field("wall_end_rows", p.wall_end_rows);
   r.field("wall_end_past_m", p.wall_end_past_m);
+  r.field("fade_min_depth_m", p.fade_min_depth_m);
+  r.field("fade_columns", p.fade_columns);
+  r.field("fade_height_fraction", p.fade_height_fraction);
+  r.field("fade_past_m", p.fade_past_m);
+  r.ensure(p.fade_columns >= 0, "fade_columns", "must be >= 0 (0: no faded-wall test)");
+  r.ensure(p.fade_height_fraction > 0.0 && p.fade_height_fraction <= 1.0, "fade_height_fraction", "must be in (0, 1]");
+  r.ensure(p.fade_past_m >= 0.0, "fade_past_m", "must be >= 0");
   r.ensure(p.view_edge_inside_m >= 0.0 && p.view_edge_inside_m <= 0.5, "view_edge_inside_m", "must be in [0, 0.5] (0: no view-edge test)");
   r.ensure(p.wall_end_columns >= 0, "wall_end_columns", "must be >= 0 (0: no wall-end test)");
   r.ensure(p.wall_end_rows >= 1, "wall_end_rows", "must be >= 1");
@@ -155,6 +162,57 @@ bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationP
          (at_min_range(g.right_m, g.right_column) && nothing_past(g.right_column - k, g.right_column, g.right_m.x()));
 }
 
+// A wall receding from the chair fades out as it passes the sensors' range: its columns return
+// less and less of its height (its top and bottom, farther, go first) and then nothing, with no
+// edge of the world there. A jamb fade_min_depth_m or more off, on a wall that comes nearer
+// outward from it, whose column shows under fade_height_fraction of the most height any of the
+// fade_columns outward shows, with nothing seen fade_past_m or more past it just inside it (in the
+// unseen_edge_columns: the fading wall itself may show a little farther), is such a fade, not an
+// edge.
+bool faded_wall(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p, double floor_z_F) {
+  if (p.fade_columns <= 0) return false;
+  // Column u's median in-band depth and the height of its pixels within obstacle_depth_m of it.
+  std::vector<float> band;
+  const auto look = [&](int u, double& x, double& height) {
+    band.clear();
+    for (int v = 0; v < d.height; ++v) {
+      const float xv = d.at(u, v);
+      if (xv <= 0.0f) continue;
+      const double h = d.z_at(v, xv) - floor_z_F;
+      if (h >= p.floor_height_m && h <= p.ceiling_height_m) band.push_back(xv);
+    }
+    if (band.empty()) return false;
+    std::nth_element(band.begin(), band.begin() + static_cast<std::ptrdiff_t>(band.size() / 2), band.end());
+    x = band[band.size() / 2];
+    height = 0.0;
+    for (const float xv : band) height += std::abs(xv - x) < p.obstacle_depth_m ? xv / d.fy_px : 0.0;
+    return true;
+  };
+  const auto faded = [&](int jamb_u, int outward, double jamb_x) {
+    double x = 0.0, h = 0.0;
+    if (jamb_x < p.fade_min_depth_m || jamb_u < 0 || jamb_u >= d.width || !look(jamb_u, x, h)) return false;
+    double tallest = 0.0, nearer = 0.0;
+    int seen = 0;
+    for (int k = 1; k <= p.fade_columns; ++k) {
+      const int u = jamb_u + outward * k;
+      double xk = 0.0, hk = 0.0;
+      if (u < 0 || u >= d.width || !look(u, xk, hk)) continue;
+      ++seen;
+      tallest = std::max(tallest, hk);
+      nearer += xk < x ? 1.0 : 0.0;
+    }
+    if (seen == 0 || 2.0 * nearer <= seen || h >= p.fade_height_fraction * tallest) return false;
+    for (int k = 1; k <= p.unseen_edge_columns; ++k) {  // nothing seen just inside well past the jamb
+      const int u = jamb_u - outward * k;
+      if (u < 0 || u >= d.width) break;
+      for (int v = 0; v < d.height; ++v)
+        if (d.at(u, v) > x + p.fade_past_m) return false;
+    }
+    return true;
+  };
+  return faded(g.left_column, -1, g.left_m.x()) || faded(g.right_column, 1, g.right_m.x());
+}
+
 // Close to the chair a band between the two sensors' views sees nothing, and a wall seen by one
 // sensor starts in I_D at the edge of its view, with no edge of the world there: the wall may run
 // on into the band, and the opening measures too wide (by up to 0.35 m at 1-1.5 m) or an
@@ -266,6 +324,8 @@ DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorV
     c.rejection = DoorRejection::kLowJamb;
   } else if (view_edge(g, d, p)) {
     c.rejection = DoorRejection::kViewEdge;
+  } else if (faded_wall(g, d, p, floor_z_F)) {
+    c.rejection = DoorRejection::kFadedWall;
   } else {
     // Ray trace through the opening: every column between the jambs must see
     // nothing standing closer than one chair length past the sill line.

@@ -64,6 +64,15 @@ struct DoorValidationParams {
   int wall_end_columns{6};
   int wall_end_rows{4};
   double wall_end_past_m{0.30};
+  // A wall receding from the chair fades out past the sensors' range, its top and bottom first: a
+  // jamb fade_min_depth_m or more off, on a wall that comes nearer outward, whose column shows under
+  // fade_height_fraction of the most height of the fade_columns outward, with nothing seen
+  // fade_past_m or more past it in the unseen_edge_columns inside it, is where the wall went out of
+  // range. 0 columns: no test.
+  double fade_min_depth_m{3.0};
+  int fade_columns{6};
+  double fade_height_fraction{0.6};
+  double fade_past_m{0.3};
   int edge_columns{24};                // a jamb this close to I_D's edge with no wall seen beside it is cut off by
                                        // the view: then a leaf swung out (towards the chair) at the other jamb shows a door
 };
@@ -83,7 +92,8 @@ struct DoorDetection {
 // kUnseenEdge: a jamb where a surface came under a sensor's minimum range, not an edge.
 // kLowJamb: a jamb that ends below the view with a wall seen behind above it (furniture).
 // kViewEdge: a jamb where a sensor's view begins, with nothing seen inside it.
-enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge, kLowJamb, kViewEdge };
+// kFadedWall: a jamb where a wall receding from the chair went out of the sensors' range.
+enum class DoorRejection { kNone, kTooNarrow, kTooWide, kYaw, kBlocked, kNoWall, kUnseenEdge, kLowJamb, kViewEdge, kFadedWall };
 
 struct DoorCandidate {
   DoorDetection door;

@@ -208,6 +208,22 @@ TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
   EXPECT_FALSE(expect_no_icon_without(s, loose, calibrated()).lined_up);
 }
 
+// paper_00430 of closed-loop seed 13: a 1.6 m door whose leaf, swung towards the chair, reaches
+// 1.6 m out from its hinge. Heading left of the door from its start, the user met the leaf's end in
+// its way, turned away from the leaf's middle, and drove round to its far side, where it hides the
+// door: no icon, and backing off brought it back there. A person steers past the end on the door's
+// side; so does the simulated user where the heading it would like is clear.
+TEST(ClosedLoop, ALeafInTheWayIsPassedOnTheDoorsSide) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 13, 430);
+  EpisodeParams round = calibrated();
+  round.user.pass_on_opening_side = false;
+  const EpisodeResult lost = run_episode(s, chair(), round);
+  EXPECT_EQ(lost.outcome, Outcome::kNeverDetected) << lost.detail;
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+}
+
 // Two episodes of the 1,000-door run where the simulated user stood stuck until it gave up, and
 // a person would back off and try again (checked with back-offs turned off). paper_00410: the
 // user drove up behind the free end of a leaf swung towards the chair, and every press stopped at
@@ -221,9 +237,12 @@ TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
        {std::tuple{410, Outcome::kStoppedBlocked, false}, std::tuple{601, Outcome::kNeverDetected, true}}) {
     const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 1, index);
     // The user's part, with the stack as it was when these were found: its detours round a leaf
-    // (route_guide.h) take paper_00410's chair elsewhere (and lose it: see bench/RESULTS.md).
+    // (route_guide.h) take paper_00410's chair elsewhere (and lose it: see bench/RESULTS.md). And
+    // the user's approach as it was then: passing a leaf's end on the door's side, paper_00601's
+    // user no longer ends up beside it.
     EpisodeParams user = calibrated();
     user.stack.route.enabled = false;
+    user.user.pass_on_opening_side = false;
     EpisodeParams stay = user;
     stay.user.max_back_offs = 0;
     const EpisodeResult stuck = run_episode(s, chair(), stay);

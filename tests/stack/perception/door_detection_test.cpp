@@ -386,6 +386,25 @@ TEST(DoorDetection, ALookPastTheJambsEdgeDoesNotHideTheWallBesideIt) {
   expect_found_at_clear_opening(look(s, "carmine-1.09", 1, {}, {}, true), s, 0.03, s.name);
 }
 
+TEST(DoorDetection, AWallFadingOutOfRangeIsNoJamb) {
+  // paper_00705 of seed 13 from its start, 3.1 m out and 43 deg off, through the chair's LUTs: the
+  // door wall, seen obliquely, recedes to 4.3 m on the right of the view, its columns returning
+  // less and less of its height (1.8 m, then 0.7 m) as it passes the sensors' range, then nothing;
+  // a file cabinet stands further right, 0.6 m in front of it. Between the wall's last column and
+  // the cabinet's face lay a 0.82 m "door" 4 m ahead, which the simulated user took (the closed
+  // loop's wrong_opening). Where a wall fades out like that is no jamb.
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 13, 705);
+  const auto far_door = [](const Seen& seen) { return seen.door.has_value() && seen.door->centre_m.norm() > 3.5; };
+  DoorValidationParams no_fade;
+  no_fade.fade_columns = 0;
+  ASSERT_TRUE(far_door(look(s, "carmine-1.09", 0, no_fade, {}, true))) << "the case no longer arises";
+  const Seen seen = look(s, "carmine-1.09", 0, {}, {}, true);
+  EXPECT_FALSE(far_door(seen)) << why(seen);
+  EXPECT_TRUE(std::any_of(seen.candidates.begin(), seen.candidates.end(),
+                          [](const DoorCandidate& c) { return c.rejection == DoorRejection::kFadedWall; }))
+      << why(seen);
+}
+
 TEST(DoorDetection, ALeafSwungInPastSquareDoesNotWidenTheOpening) {
   // Never offered either: a 1.54 m door whose leaf, swung into the room at 104 deg, is seen from
   // 1.5 m out and 20 deg off; the wall beside it is out of view. The jamb was the leaf's end moved

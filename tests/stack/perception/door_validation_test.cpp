@@ -2,13 +2,16 @@
 // the door line beside a jamb, or, where the other jamb is cut off by the image
 // edge, a leaf swung towards the chair; what stands in the passage narrows it; a
 // jamb at a sensor's minimum range with nothing seen past it is no edge; furniture
-// with a wall seen above it is no jamb.
+// with a wall seen above it is no jamb, nor is where a wall fades out of range.
 
 #include "stack/perception/door_validation.h"
 
+#include <cmath>
 #include <cstdint>
 
 #include <gtest/gtest.h>
+
+#include "stack/core/yaml_params.h"
 
 namespace copilot {
 namespace {
@@ -194,9 +197,11 @@ TEST(DoorValidation, TheRoomSeenAboveAJambCountsOnlyWhereASensorWouldHaveReturne
       }
     }
     if (with_sensor) {
+      // F and the sensor 1.2 m above the vehicle frame's floor (the scene's floor_z_F is -1.2).
+      s.fused.origin_vehicle_m = {0.0, 0.0, 1.2};
       Eigen::Matrix3d R;  // vehicle to optical frame: x right, y down, z forward
       R << 0, -1, 0, 0, 0, -1, 1, 0, 0;
-      SensorView view{Transform3<frame::Sensor, frame::Vehicle>(R, Eigen::Vector3d::Zero()), {}};
+      SensorView view{Transform3<frame::Sensor, frame::Vehicle>(R, -R * s.fused.origin_vehicle_m), {}};
       view.pinhole.width_px = s.fused.width;
       view.pinhole.height_px = s.fused.height;
       view.pinhole.fx_px = s.fused.fx_px;
@@ -218,6 +223,45 @@ TEST(DoorValidation, TheRoomSeenAboveAJambCountsOnlyWhereASensorWouldHaveReturne
   EXPECT_EQ(scene(true, -30.0, 12), DoorRejection::kNone);
   // With no border, the 12 rows past the margin count again.
   EXPECT_EQ(scene(true, 3.5, 0), DoorRejection::kLowJamb);
+}
+
+TEST(DoorValidation, ParamsLoadStrictly) {
+  DoorValidationParams p;
+  ParamReader ok = ParamReader::from_string("fade_columns: 0\nfade_min_depth_m: 3.5\nfade_past_m: 0.4\n", "copilot.yaml");
+  load(ok, p);
+  ok.finish();
+  EXPECT_EQ(p.fade_columns, 0);
+  EXPECT_DOUBLE_EQ(p.fade_min_depth_m, 3.5);
+  EXPECT_DOUBLE_EQ(p.fade_past_m, 0.4);
+  for (const char* bad : {"fade_columns: -1\n", "fade_height_fraction: 0\n", "fade_height_fraction: 1.5\n",
+                          "min_free_fraction: 2\n"}) {
+    DoorValidationParams q;
+    ParamReader r = ParamReader::from_string(bad, "copilot.yaml");
+    EXPECT_THROW(load(r, q), ParamError) << bad;
+  }
+}
+
+TEST(DoorValidation, AWallFadingOutOfRangeIsNoJamb) {
+  // The left jamb 4.3 m out, the wall beside it coming nearer outward (2 cm a column). Where a wall
+  // recedes past the sensors' range its column returns less of its height, then nothing: the jamb's
+  // column shows a third of the wall's, and nothing lies past it inside the opening.
+  const auto scene = [](int jamb_rows, float step_outward, float jamb_x) {
+    Scene s;
+    const double y = 0.45;
+    s.gap.left_m = {jamb_x, y};
+    s.gap.right_m = {jamb_x, -y};
+    s.gap.left_column = static_cast<int>(std::lround(s.fused.column_of(jamb_x, y)));
+    s.gap.right_column = static_cast<int>(std::lround(s.fused.column_of(jamb_x, -y)));
+    s.gap.left_wall_dir = {0.0, 1.0};
+    for (int k = 1; k <= 6; ++k) stand(s.fused, s.gap.left_column - k, jamb_x + step_outward * static_cast<float>(k));
+    for (int v = 120 - jamb_rows / 2; v < 120 + jamb_rows / 2; ++v)
+      s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + s.gap.left_column)] = jamb_x;
+    return s.validate();
+  };
+  EXPECT_EQ(scene(22, -0.02f, 4.3f), DoorRejection::kFadedWall);
+  EXPECT_EQ(scene(240, -0.02f, 4.3f), DoorRejection::kNone);  // the wall's whole height: an edge
+  EXPECT_EQ(scene(22, 0.02f, 4.3f), DoorRejection::kNone);    // the wall recedes outward: no fade towards the jamb
+  EXPECT_EQ(scene(22, -0.02f, 2.5f), DoorRejection::kNone);   // well inside the range: a short jamb, not a fade
 }
 
 }  // namespace
