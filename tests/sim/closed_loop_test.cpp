@@ -208,6 +208,13 @@ TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
   EXPECT_FALSE(expect_no_icon_without(s, loose, calibrated()).lined_up);
 }
 
+// The user's approach as it was before it passed a leaf's end on the door's side: where some of the
+// tests below were found, it drove up to a leaf swung towards the chair and pressed beside it.
+EpisodeParams as_found(EpisodeParams p) {
+  p.user.pass_on_opening_side = false;
+  return p;
+}
+
 // paper_00430 of closed-loop seed 13: a 1.6 m door whose leaf, swung towards the chair, reaches
 // 1.6 m out from its hinge. Heading left of the door from its start, the user met the leaf's end in
 // its way, turned away from the leaf's middle, and drove round to its far side, where it hides the
@@ -215,9 +222,7 @@ TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
 // side; so does the simulated user where the heading it would like is clear.
 TEST(ClosedLoop, ALeafInTheWayIsPassedOnTheDoorsSide) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 13, 430);
-  EpisodeParams round = calibrated();
-  round.user.pass_on_opening_side = false;
-  const EpisodeResult lost = run_episode(s, chair(), round);
+  const EpisodeResult lost = run_episode(s, chair(), as_found(calibrated()));
   EXPECT_EQ(lost.outcome, Outcome::kNeverDetected) << lost.detail;
   const EpisodeResult r = run_episode(s, chair(), calibrated());
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
@@ -240,9 +245,8 @@ TEST(ClosedLoop, AStuckUserBacksOffAndTriesAgain) {
     // (route_guide.h) take paper_00410's chair elsewhere (and lose it: see bench/RESULTS.md). And
     // the user's approach as it was then: passing a leaf's end on the door's side, paper_00601's
     // user no longer ends up beside it.
-    EpisodeParams user = calibrated();
+    EpisodeParams user = as_found(calibrated());
     user.stack.route.enabled = false;
-    user.user.pass_on_opening_side = false;
     EpisodeParams stay = user;
     stay.user.max_back_offs = 0;
     const EpisodeResult stuck = run_episode(s, chair(), stay);
@@ -264,6 +268,7 @@ EpisodeParams one_press() {
   p.user.max_presses = 1;
   return p;
 }
+
 
 // paper scenario `index` of `seed`: stopped_blocked with `without` applied to the episode's
 // parameters (the stack's or the user's), and through, untouched and with clearance, without it
@@ -307,15 +312,16 @@ TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
   for (const int index : {128, 531}) {
     ASSERT_EQ(worlds::generate_scenario(worlds::Profile::kPaper, 3, index).door.type, worlds::DoorType::kHinged) << index;
   }
-  expect_stopped_without_and_through_with(3, 128, [](EpisodeParams& p) { p.stack.route.enabled = false; }, one_press());
+  expect_stopped_without_and_through_with(3, 128, [](EpisodeParams& p) { p.stack.route.enabled = false; },
+                                          as_found(one_press()));
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 531);
-  EpisodeParams no_route = one_press();
+  EpisodeParams no_route = as_found(one_press());
   no_route.stack.route.enabled = false;
   EXPECT_EQ(run_episode(s, chair(), no_route).outcome, Outcome::kStoppedBlocked);
-  const EpisodeResult first = run_episode(s, chair(), one_press());
+  const EpisodeResult first = run_episode(s, chair(), as_found(one_press()));
   EXPECT_EQ(first.outcome, Outcome::kStoppedBlocked) << first.detail;
   EXPECT_EQ(first.contacts, 0) << first.detail;
-  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  const EpisodeResult r = run_episode(s, chair(), as_found(calibrated()));
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
   EXPECT_EQ(r.contacts, 0) << r.detail;
   EXPECT_EQ(r.backed_off, 1) << r.detail;
@@ -330,7 +336,8 @@ TEST(ClosedLoop, TheChairGoesRoundTheEndOfALeafSwungTowardsIt) {
 // centred 2 cm off the frame's centre away from the leaf (it was 0.893 m and centred on the frame),
 // it stops with the fallback and goes through without it: bench/RESULTS.md, eighteenth session.)
 TEST(ClosedLoop, TheChairBrakesAsItTurnsWhereNoArcAtSpeedIsClear) {
-  expect_stopped_without_and_through_with(3, 438, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; }, one_press());
+  expect_stopped_without_and_through_with(3, 438, [](EpisodeParams& p) { p.stack.planner.brake_fallback = false; },
+                                          as_found(one_press()));
 }
 
 // paper_00491 of seed 3: the user pressed 2.5 m from a 1.50 m door with a leaf swung towards the
