@@ -238,8 +238,9 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
       } else if (side != 0 && !lining_up_) {
         // Something in the way: slow right down and turn away from it, or the other way if that
         // turn would swing the chair into something; if both would, stop. Where the heading it
-        // would like (towards the opening) is clear, it turns that way instead: a leaf swung
-        // towards it, in the way with its end, is passed on the opening's side, not walked round.
+        // would like (towards the opening, turned by at most 0.5 rad) is clear of what it steers
+        // round (furniture, leaves), it turns that way instead: a leaf swung towards it, in the way
+        // with its end, is passed on the opening's side, not walked round.
         if (p_.pass_on_opening_side && std::abs(err) > 0.05 &&
             obstacle_along(pose, pose.yaw_rad + std::clamp(err, -0.5, 0.5)) == 0)
           side = err > 0.0 ? -1 : 1;

@@ -44,6 +44,8 @@ void load(ParamReader& r, DoorValidationParams& p) {
   r.ensure(p.fade_columns >= 0, "fade_columns", "must be >= 0 (0: no faded-wall test)");
   r.ensure(p.fade_height_fraction > 0.0 && p.fade_height_fraction <= 1.0, "fade_height_fraction", "must be in (0, 1]");
   r.ensure(p.fade_past_m >= 0.0, "fade_past_m", "must be >= 0");
+  r.ensure(p.fade_min_depth_m >= 0.0, "fade_min_depth_m", "must be >= 0");
+  r.ensure(p.unseen_edge_columns >= 1, "unseen_edge_columns", "must be >= 1 (the columns inside a jamb that must see nothing past it)");
   r.ensure(p.view_edge_inside_m >= 0.0 && p.view_edge_inside_m <= 0.5, "view_edge_inside_m", "must be in [0, 0.5] (0: no view-edge test)");
   r.ensure(p.wall_end_columns >= 0, "wall_end_columns", "must be >= 0 (0: no wall-end test)");
   r.ensure(p.wall_end_rows >= 1, "wall_end_rows", "must be >= 1");
@@ -168,7 +170,8 @@ bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationP
 // outward from it, whose column shows under fade_height_fraction of the most height any of the
 // fade_columns outward shows, with nothing seen fade_past_m or more past it just inside it (in the
 // unseen_edge_columns: the fading wall itself may show a little farther), is such a fade, not an
-// edge.
+// edge. "It" past the gate: the jamb column's own median depth. Near the 4 m range nothing can be
+// seen 0.3 m past a jamb, so there the height ratio carries the verdict.
 bool faded_wall(const DoorwayGap& g, const FusedDepth& d, const DoorValidationParams& p, double floor_z_F) {
   if (p.fade_columns <= 0) return false;
   // Column u's median in-band depth and the height of its pixels within obstacle_depth_m of it.

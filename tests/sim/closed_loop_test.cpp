@@ -269,7 +269,6 @@ EpisodeParams one_press() {
   return p;
 }
 
-
 // paper scenario `index` of `seed`: stopped_blocked with `without` applied to the episode's
 // parameters (the stack's or the user's), and through, untouched and with clearance, without it
 // (that episode returned); both from `base`.

@@ -234,7 +234,7 @@ TEST(DoorValidation, ParamsLoadStrictly) {
   EXPECT_DOUBLE_EQ(p.fade_min_depth_m, 3.5);
   EXPECT_DOUBLE_EQ(p.fade_past_m, 0.4);
   for (const char* bad : {"fade_columns: -1\n", "fade_height_fraction: 0\n", "fade_height_fraction: 1.5\n",
-                          "min_free_fraction: 2\n"}) {
+                          "fade_past_m: -0.1\n", "fade_min_depth_m: -1\n", "unseen_edge_columns: 0\n", "min_free_fraction: 2\n"}) {
     DoorValidationParams q;
     ParamReader r = ParamReader::from_string(bad, "copilot.yaml");
     EXPECT_THROW(load(r, q), ParamError) << bad;
@@ -242,26 +242,36 @@ TEST(DoorValidation, ParamsLoadStrictly) {
 }
 
 TEST(DoorValidation, AWallFadingOutOfRangeIsNoJamb) {
-  // The left jamb 4.3 m out, the wall beside it coming nearer outward (2 cm a column). Where a wall
+  // A jamb 4.3 m out, the wall beside it coming nearer outward (2 cm a column). Where a wall
   // recedes past the sensors' range its column returns less of its height, then nothing: the jamb's
-  // column shows a third of the wall's, and nothing lies past it inside the opening.
-  const auto scene = [](int jamb_rows, float step_outward, float jamb_x) {
+  // column shows a third of the wall's, and nothing lies past it inside the opening (unless
+  // `room_x`: the three columns inside see that far). `right`: the same at the right jamb.
+  const auto scene = [](int jamb_rows, float step_outward, float jamb_x, bool right = false, float room_x = 0.0f) {
     Scene s;
     const double y = 0.45;
     s.gap.left_m = {jamb_x, y};
     s.gap.right_m = {jamb_x, -y};
     s.gap.left_column = static_cast<int>(std::lround(s.fused.column_of(jamb_x, y)));
     s.gap.right_column = static_cast<int>(std::lround(s.fused.column_of(jamb_x, -y)));
-    s.gap.left_wall_dir = {0.0, 1.0};
-    for (int k = 1; k <= 6; ++k) stand(s.fused, s.gap.left_column - k, jamb_x + step_outward * static_cast<float>(k));
+    const int jamb = right ? s.gap.right_column : s.gap.left_column;
+    const int outward = right ? 1 : -1;  // image columns away from the opening
+    (right ? s.gap.right_wall_dir : s.gap.left_wall_dir) = {0.0, right ? -1.0 : 1.0};
+    for (int k = 1; k <= 6; ++k) stand(s.fused, jamb + outward * k, jamb_x + step_outward * static_cast<float>(k));
     for (int v = 120 - jamb_rows / 2; v < 120 + jamb_rows / 2; ++v)
-      s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + s.gap.left_column)] = jamb_x;
+      s.fused.x_m[static_cast<std::size_t>(v * s.fused.width + jamb)] = jamb_x;
+    if (room_x > 0.0f)
+      for (int k = 1; k <= 3; ++k) stand(s.fused, jamb - outward * k, room_x);
     return s.validate();
   };
   EXPECT_EQ(scene(22, -0.02f, 4.3f), DoorRejection::kFadedWall);
+  EXPECT_EQ(scene(22, -0.02f, 4.3f, true), DoorRejection::kFadedWall);
   EXPECT_EQ(scene(240, -0.02f, 4.3f), DoorRejection::kNone);  // the wall's whole height: an edge
+  EXPECT_EQ(scene(240, -0.02f, 4.3f, true), DoorRejection::kNone);
   EXPECT_EQ(scene(22, 0.02f, 4.3f), DoorRejection::kNone);    // the wall recedes outward: no fade towards the jamb
   EXPECT_EQ(scene(22, -0.02f, 2.5f), DoorRejection::kNone);   // well inside the range: a short jamb, not a fade
+  // The room seen through the opening, well past the jamb: an edge.
+  EXPECT_EQ(scene(22, -0.02f, 4.3f, false, 5.5f), DoorRejection::kNone);
+  EXPECT_EQ(scene(22, -0.02f, 4.3f, true, 5.5f), DoorRejection::kNone);
 }
 
 }  // namespace
