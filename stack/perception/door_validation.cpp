@@ -164,6 +164,18 @@ bool unseen_edge(const DoorwayGap& g, const FusedDepth& d, const DoorValidationP
          (at_min_range(g.right_m, g.right_column) && nothing_past(g.right_column - k, g.right_column, g.right_m.x()));
 }
 
+// Column u's returns in the obstacle band (floor_height_m to ceiling_height_m above the floor),
+// into `band`: what the ray trace and the faded-wall test read.
+void band_returns(const FusedDepth& d, int u, const DoorValidationParams& p, double floor_z_F, std::vector<float>& band) {
+  band.clear();
+  for (int v = 0; v < d.height; ++v) {
+    const float x = d.at(u, v);
+    if (x <= 0.0f) continue;
+    const double h = d.z_at(v, x) - floor_z_F;
+    if (h >= p.floor_height_m && h <= p.ceiling_height_m) band.push_back(x);
+  }
+}
+
 // A wall receding from the chair fades out as it passes the sensors' range: its columns return
 // less and less of its height (its top and bottom, farther, go first) and then nothing, with no
 // edge of the world there. A jamb fade_min_depth_m or more off, on a wall that comes nearer
@@ -177,13 +189,7 @@ bool faded_wall(const DoorwayGap& g, const FusedDepth& d, const DoorValidationPa
   // Column u's median in-band depth and the height of its pixels within obstacle_depth_m of it.
   std::vector<float> band;
   const auto look = [&](int u, double& x, double& height) {
-    band.clear();
-    for (int v = 0; v < d.height; ++v) {
-      const float xv = d.at(u, v);
-      if (xv <= 0.0f) continue;
-      const double h = d.z_at(v, xv) - floor_z_F;
-      if (h >= p.floor_height_m && h <= p.ceiling_height_m) band.push_back(xv);
-    }
+    band_returns(d, u, p, floor_z_F, band);
     if (band.empty()) return false;
     std::nth_element(band.begin(), band.begin() + static_cast<std::ptrdiff_t>(band.size() / 2), band.end());
     x = band[band.size() / 2];
@@ -194,17 +200,17 @@ bool faded_wall(const DoorwayGap& g, const FusedDepth& d, const DoorValidationPa
   const auto faded = [&](int jamb_u, int outward, double jamb_x) {
     double x = 0.0, h = 0.0;
     if (jamb_x < p.fade_min_depth_m || jamb_u < 0 || jamb_u >= d.width || !look(jamb_u, x, h)) return false;
-    double tallest = 0.0, nearer = 0.0;
-    int seen = 0;
+    double tallest = 0.0;
+    int seen = 0, nearer = 0;
     for (int k = 1; k <= p.fade_columns; ++k) {
       const int u = jamb_u + outward * k;
       double xk = 0.0, hk = 0.0;
       if (u < 0 || u >= d.width || !look(u, xk, hk)) continue;
       ++seen;
       tallest = std::max(tallest, hk);
-      nearer += xk < x ? 1.0 : 0.0;
+      nearer += xk < x ? 1 : 0;
     }
-    if (seen == 0 || 2.0 * nearer <= seen || h >= p.fade_height_fraction * tallest) return false;
+    if (seen == 0 || 2 * nearer <= seen || h >= p.fade_height_fraction * tallest) return false;
     for (int k = 1; k <= p.unseen_edge_columns; ++k) {  // nothing seen just inside well past the jamb
       const int u = jamb_u - outward * k;
       if (u < 0 || u >= d.width) break;
@@ -342,14 +348,7 @@ DoorCandidate validate_gap(const DoorwayGap& g, const FusedDepth& d, const DoorV
     for (int u = g.left_column + 1; u < g.right_column; ++u) {
       const double t = static_cast<double>(u - g.left_column) / (g.right_column - g.left_column);
       const Eigen::Vector2d sill = g.left_m + t * (g.right_m - g.left_m);  // F frame
-      band.clear();
-      for (int v = 0; v < d.height; ++v) {
-        const float x = d.at(u, v);
-        if (x <= 0.0f) continue;
-        const double h = d.z_at(v, x) - floor_z_F;
-        if (h < p.floor_height_m || h > p.ceiling_height_m) continue;
-        band.push_back(x);
-      }
+      band_returns(d, u, p, floor_z_F, band);
       std::sort(band.begin(), band.end());
       double nearest = 1e9;
       for (std::size_t i = 0, j = 0; i < band.size(); ++i) {
