@@ -4,6 +4,7 @@
 control_period_s: 0.01        # MOTOR_DEMAND at 100 Hz
 planning_period_s: 0.1        # local planner at 10 Hz
 commit_distance_m: 3.0        # keep the committed door this close to it when the jambs leave the view
+presume_leaf: true            # a leaf seen swung out at a jamb runs on, unseen, as far as the door is wide
 goal_tolerance_m: 0.05
 
 tracker:

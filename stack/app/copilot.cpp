@@ -29,6 +29,7 @@ void load(ParamReader& r, CopilotConfig& c) {
   r.field("heartbeat_period_s", c.heartbeat_period_s);
   r.field("frame_max_age_s", c.frame_max_age_s);
   r.field("commit_distance_m", c.commit_distance_m);
+  r.field("presume_leaf", c.presume_leaf);
   r.field("goal_tolerance_m", c.goal_tolerance_m);
   r.field("blocked_cycles", c.blocked_cycles);
   r.ensure(c.control_period_s > 0.0 && c.control_period_s <= 0.05, "control_period_s", "must be in (0, 0.05] s (>= 20 Hz)");
@@ -146,6 +147,47 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
   costmap_.update(scan_, T);
 }
 
+// A hinged leaf swung out, towards the chair, stands from its hinge at a jamb back along the
+// door's normal (square, or opened past square, away from the opening). The costmap shows the part
+// the sensors saw from afar, near the hinge; the part beside the chair's nose, under the sensors'
+// minimum range or beside them, it may never have seen, and the rays that passed the leaf's edge-on
+// face have cleared the cells it shares with the opening's edge (paper_00165 of seed 15: the user
+// turned the chair in front of a leaf's end, pressed, and the stack drove the nose into it). Where
+// occupied cells line a direction from a jamb, between kInward_rad short of the normal's reverse
+// and kOutward_rad past it, over most of kSeen_m from the jamb, the leaf runs on along it as far as
+// the opening is wide (a double door's leaves are half as long: the chair goes round the rest),
+// half a leaf's thickness outside the jamb's line. The costmap presumes those cells occupied until
+// the next cycle's estimate replaces them: the tracked jambs move by a centimetre or two, and
+// cells kept from every estimate would thicken the leaf into the opening.
+void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
+  constexpr double kInward_rad = 0.175, kOutward_rad = 0.52, kStep_rad = 0.087;  // -10 ... 30 deg, 5 deg steps
+  constexpr double kFrom_m = 0.10, kSeen_m = 0.45, kSample_m = 0.05, kNear_m = 0.08;  // a cell's centre to a leaf's faces
+  constexpr double kHalfLeaf_m = 0.02;
+  constexpr int kMinSeen = 5;  // of the 8 samples kFrom_m ... kSeen_m
+  const Eigen::Vector2d back(-std::cos(committed_->yaw_odom_rad), -std::sin(committed_->yaw_odom_rad));
+  const double half_cell = 0.5 * costmap_.params().resolution_m;
+  presumed_.clear();
+  for (const double side : {-1.0, 1.0}) {  // right jamb, left jamb
+    const Eigen::Vector2d hinge = committed_->centre_odom_m + 0.5 * side * committed_->width_m * along_door;
+    int best_seen = 0;
+    double best_a = 0.0;
+    for (double a = -kInward_rad; a <= kOutward_rad + 1e-9; a += kStep_rad) {
+      const Eigen::Vector2d dir = Eigen::Rotation2Dd(-side * a) * back;  // a > 0 turns away from the opening
+      int seen = 0;
+      for (double s = kFrom_m; s <= kSeen_m + 1e-9; s += kSample_m) seen += costmap_.distance_m(hinge + s * dir) <= kNear_m ? 1 : 0;
+      if (seen > best_seen || (seen == best_seen && std::abs(a) < std::abs(best_a))) {
+        best_seen = seen;
+        best_a = a;
+      }
+    }
+    if (best_seen < kMinSeen) continue;
+    const Eigen::Vector2d dir = Eigen::Rotation2Dd(-side * best_a) * back;
+    const Eigen::Vector2d start = hinge + side * kHalfLeaf_m * along_door;  // outward, into the leaf
+    for (double s = kFrom_m; s <= committed_->width_m + half_cell; s += half_cell) presumed_.push_back(start + s * dir);
+  }
+  costmap_.set_presumed(presumed_);
+}
+
 void Copilot::plan(double t_s) {
   if (t_s < next_plan_t_) return;
   next_plan_t_ = std::max(next_plan_t_ + config_.planning_period_s, t_s);
@@ -163,6 +205,7 @@ void Copilot::plan(double t_s) {
     resumable_ = false;
   }
   if (!committed_) {
+    costmap_.set_presumed({});  // no door, no leaf
     status_.path.reset();
     status_.plan = {};
     blocked_ = 0;
@@ -181,6 +224,7 @@ void Copilot::plan(double t_s) {
     costmap_.set_occupied(jamb, true);
   }
   if (jamb_cell_added) costmap_.refresh();
+  if (config_.presume_leaf) presume_leaves(along_door);
   // A short room or corridor beyond: the goal comes back along the normal until the footprint fits
   // there, clear of what the costmap has seen ahead of it, but no nearer the sill than
   // min_goal_past_sill_m. Only what is ahead of the footprint's front edge (a corridor's far wall),

@@ -54,6 +54,10 @@ struct CopilotConfig {
   double commit_distance_m{3.0};    // within this of the door the committed door is kept when the tracker loses it
                                     // (up close the jambs leave the view, and a detour may turn them out of it;
                                     // the costmap still guards the path)
+  // A leaf seen swung towards the chair at a jamb of the committed door runs on, where nothing has
+  // been seen, as far from its hinge as the opening is wide: up close the chair's sensors see
+  // neither its end (under their minimum range, or beside them) nor whether it is there.
+  bool presume_leaf{true};
   double goal_tolerance_m{0.05};    // G reached when this close along the normal
   int blocked_cycles{2};            // consecutive planning cycles without a trajectory that mean "blocked"
 };
@@ -100,6 +104,7 @@ class Copilot {
   void receive(const std::vector<bus::TimedFrame>& rx);
   void perceive(double t_s, const std::vector<const DepthImage*>& frames);
   void plan(double t_s);
+  void presume_leaves(const Eigen::Vector2d& along_door);
   void control(double t_s, std::vector<can_frame>& tx);
 
   const ChairModel& chair_;
@@ -111,6 +116,7 @@ class Copilot {
   ObstacleScan scan_;
   DoorTracker tracker_;
   RollingCostmap costmap_;
+  std::vector<Eigen::Vector2d> presumed_;  // presume_leaves(): this cycle's leaf points, reused
   DiffDriveOdometry odometry_;
   LocalPlanner planner_;
   RouteGuide guide_;

@@ -81,6 +81,7 @@ RollingCostmap::RollingCostmap(const CostmapParams& params, const Polygon2& foot
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
   log_odds_.assign(cells, 0);
   seen_.assign(cells, 0);
+  presumed_.assign(cells, 0);
   hit_stamp_.assign(cells, 0);
   hit_at_.assign(cells, Eigen::Vector2f(0.5f, 0.5f));
   hits_.assign(cells, 0);
@@ -122,6 +123,7 @@ bool RollingCostmap::cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const {
 CellState RollingCostmap::cell_state(int ix, int iy) const {
   if (ix < 0 || iy < 0 || ix >= n_ || iy >= n_) return CellState::kUnknown;
   const auto i = static_cast<std::size_t>(index(ix, iy));
+  if (presumed_[i]) return CellState::kOccupied;
   if (!seen_[i]) return CellState::kUnknown;
   return occupied(i) ? CellState::kOccupied : CellState::kFree;
 }
@@ -135,6 +137,8 @@ void RollingCostmap::clear() {
   std::fill(log_odds_.begin(), log_odds_.end(), std::int8_t{0});
   std::fill(hits_.begin(), hits_.end(), std::uint8_t{0});
   std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
+  presumed_m_.clear();
+  std::fill(presumed_.begin(), presumed_.end(), std::uint8_t{0});
   refresh();
 }
 
@@ -165,6 +169,7 @@ void RollingCostmap::recenter(const Eigen::Vector2d& p) {
   hits_.swap(hits);
   std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
   origin_m_ += Eigen::Vector2d(sx, sy) * params_.resolution_m;
+  mark_presumed();
 }
 
 void RollingCostmap::set_occupied(const Eigen::Vector2d& p, bool occupied) {
@@ -175,6 +180,21 @@ void RollingCostmap::set_occupied(const Eigen::Vector2d& p, bool occupied) {
   log_odds_[i] = static_cast<std::int8_t>(occupied ? params_.max_log_odds : params_.min_log_odds);
   hits_[i] = occupied ? 255 : 0;
   hit_at_[i] = ((p - origin_m_) / params_.resolution_m - Eigen::Vector2d(ix, iy)).cast<float>();
+}
+
+void RollingCostmap::mark_presumed() {
+  std::fill(presumed_.begin(), presumed_.end(), std::uint8_t{0});
+  for (const Eigen::Vector2d& p : presumed_m_) {
+    int ix = 0, iy = 0;
+    if (cell_of(p, ix, iy)) presumed_[static_cast<std::size_t>(index(ix, iy))] = 1;
+  }
+}
+
+void RollingCostmap::set_presumed(const std::vector<Eigen::Vector2d>& points) {
+  if (points == presumed_m_) return;
+  presumed_m_ = points;
+  mark_presumed();
+  refresh();
 }
 
 void RollingCostmap::mark(int x, int y) {

@@ -80,6 +80,11 @@ class RollingCostmap {
   void update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T_odom_vehicle);
   // Sets one cell directly (tests, synthetic maps); call refresh() afterwards.
   void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
+  // What the stack infers but has not seen (a leaf's unseen end): the cells under these points
+  // (odometry frame) count as occupied, in the distance field and cell_state(), until the next
+  // call replaces them. Scans neither mark nor clear them, and the cells' own states are kept.
+  // Refreshes the distance field if the set changed.
+  void set_presumed(const std::vector<Eigen::Vector2d>& points_odom);
   void clear();
   // The distance field follows the cell states: recomputed when next read (the planner reads
   // it at 10 Hz, scans arrive at 30 Hz), and only if an occupied cell changed.
@@ -129,7 +134,8 @@ class RollingCostmap {
   int index(int ix, int iy) const { return iy * n_ + ix; }
   // From the footprint polygon to q (vehicle frame): 0 inside it.
   double footprint_distance_vehicle_m(const Eigen::Vector2d& q) const;
-  bool occupied(std::size_t i) const { return seen_[i] && log_odds_[i] >= params_.occupied_log_odds; }
+  bool occupied(std::size_t i) const { return presumed_[i] || (seen_[i] && log_odds_[i] >= params_.occupied_log_odds); }
+  void mark_presumed();  // presumed_ from presumed_m_ on the grid as it lies now
   bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
   void trace(const RayEnd& ray);
   void mark(int x, int y);
@@ -139,6 +145,8 @@ class RollingCostmap {
   Eigen::Vector2d origin_m_{Eigen::Vector2d::Zero()};
   std::vector<std::int8_t> log_odds_;
   std::vector<std::uint8_t> seen_;
+  std::vector<Eigen::Vector2d> presumed_m_;  // set_presumed()'s points, odometry frame
+  std::vector<std::uint8_t> presumed_;       // ... their cells
   std::vector<std::uint32_t> hit_stamp_;  // the scan that last hit each cell (misses skip this scan's hits)
   std::vector<Eigen::Vector2f> hit_at_;   // where in its cell (0..1, 0..1) each cell was last hit
   std::vector<std::uint8_t> hits_;        // scans that hit each cell since it was last free (saturating)

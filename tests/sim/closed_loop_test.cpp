@@ -210,8 +210,13 @@ TEST(ClosedLoop, ShownNoIconTheUserFacesTheDoorSquarely) {
 
 // The user's approach as it was before it passed a leaf's end on the door's side: where some of the
 // tests below were found, it drove up to a leaf swung towards the chair and pressed beside it.
+// As these leaf scenes were found: the user turned away from the middle of an obstacle in its way
+// (not past its end on the door's side), and the stack knew of a leaf swung out only what it had
+// seen (it did not presume its unseen part, presume_leaf, which now keeps the chair off the leaf's
+// end in most of them: ALeafSwungOutStillGoesThroughWithItsUnseenPartPresumed).
 EpisodeParams as_found(EpisodeParams p) {
   p.user.pass_on_opening_side = false;
+  p.stack.presume_leaf = false;
   return p;
 }
 
@@ -386,6 +391,37 @@ TEST(ClosedLoop, TheCommittedDoorsJambsAreObstaclesThoughTheCostmapLostOne) {
   EXPECT_GT(r.min_clearance_m, 0.03) << r.detail;
 }
 
+// paper_00165 of seed 15 (the fresh 1,000-door draw of the twenty-fourth session): a leaf swung
+// out, square, from the left jamb of a 1.16 m door. The user drove on at the start's heading, 38 deg
+// left, past the leaf's end, and turned to the door there with the chair's nose at the leaf's end,
+// which no sensor had seen (beside the chair, under the sensors' minimum range); then pressed, and
+// the stack drove the nose into it. The leaf seen near its hinge runs on as far as the door is wide:
+// the chair stops, the user backs off, and it goes through.
+TEST(ClosedLoop, ALeafSeenSwungOutAtItsHingeRunsOnWhereTheChairCannotSeeIt) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 15, 165);
+  ASSERT_EQ(s.door.swing, worlds::Swing::kOut);
+  EpisodeParams unseen = calibrated();
+  unseen.stack.presume_leaf = false;
+  const EpisodeResult hit = run_episode(s, chair(), unseen);
+  EXPECT_EQ(hit.outcome, Outcome::kCollision) << hit.detail;  // the scene still shows what it tests
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_GE(r.backed_off, 1) << r.detail;
+}
+
+// The leaf scenes of the tests here, with the stack and the user as they are: the leaf's unseen part presumed
+// changes what the chair meets at its end, and each still goes through untouched.
+TEST(ClosedLoop, ALeafSwungOutStillGoesThroughWithItsUnseenPartPresumed) {
+  for (const auto& [seed, index] : {std::pair{1, 410}, std::pair{1, 601}, std::pair{3, 128}, std::pair{3, 531},
+                                    std::pair{3, 438}, std::pair{3, 491}, std::pair{9, 142}}) {
+    const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed), index);
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << " of seed " << seed << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0) << s.name << " of seed " << seed << ": " << r.detail;
+  }
+}
+
 // paper_00203 of seed 3 (the held-out 1,000-door run of the ninth session): 1.18 m between a
 // chair and a file cabinet standing 0.7-0.9 m in front of the wall, seen as a door from 2.8 m and
 // driven into (wrong_opening). Above both the wall shows, farther: furniture, not jambs. The real door
@@ -432,11 +468,13 @@ TEST(ClosedLoop, TheStackDoesNotDriveIntoALeafSeenAtAGrazingAngle) {
 // seen (escape_exact_m), the escape keeps off it and the chair goes through.
 TEST(ClosedLoop, AnEscapeFromTheMarginKeepsOffWhereALeafsEndWasSeen) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 9, 142);
-  EpisodeParams cells_only = calibrated();
+  EpisodeParams seen_only = calibrated();
+  seen_only.stack.presume_leaf = false;  // as found: the leaf's unseen part presumed keeps the chair off its end
+  EpisodeParams cells_only = seen_only;
   cells_only.stack.planner.escape_exact_m = 0.0;
   const EpisodeResult touched = run_episode(s, chair(), cells_only);
   EXPECT_EQ(touched.outcome, Outcome::kCollision) << touched.detail;
-  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  const EpisodeResult r = run_episode(s, chair(), seen_only);
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
   EXPECT_EQ(r.contacts, 0) << r.detail;
   EXPECT_GT(r.min_clearance_m, 0.0) << r.detail;

@@ -240,6 +240,29 @@ TEST(Costmap, RollingKeepsWhatWasSeen) {
   EXPECT_EQ(map.state_at({2.01, 0.0}), CellState::kUnknown);
 }
 
+TEST(Costmap, PresumedCellsAreObstaclesUntilReplacedAndNoRayClearsThem) {
+  RollingCostmap map({}, chair_footprint());
+  map.update(fan(3.0, true, 0.3, 61), Pose{});  // (1.5, 0) seen free
+  ASSERT_EQ(map.state_at({1.5, 0.0}), CellState::kFree);
+  ASSERT_EQ(map.state_at({1.5, 2.0}), CellState::kUnknown);
+  map.set_presumed({{1.5, 0.0}, {1.5, 2.0}});
+  EXPECT_EQ(map.state_at({1.5, 0.0}), CellState::kOccupied);  // seen free, or never seen: both presumed
+  EXPECT_EQ(map.state_at({1.5, 2.0}), CellState::kOccupied);
+  EXPECT_LT(map.distance_m({1.5, 0.3}), 0.35);
+  for (int i = 0; i < 6; ++i) map.update(fan(3.0, true, 0.3, 61), Pose{});  // rays through it do not clear it
+  EXPECT_EQ(map.state_at({1.5, 0.0}), CellState::kOccupied);
+  // Rolled with the grid: still under the same odometry point.
+  map.update(fan(3.0, true, 0.3, 61), Pose(1.0, 0.0, 0.0));
+  EXPECT_EQ(map.state_at({1.5, 0.0}), CellState::kOccupied);
+  EXPECT_EQ(map.state_at({1.55 + 0.05, 0.0}), CellState::kFree);
+  // The next call replaces them: the cells are what the scans made them.
+  map.set_presumed({{1.5, 2.0}});
+  EXPECT_EQ(map.state_at({1.5, 0.0}), CellState::kFree);
+  EXPECT_GT(map.distance_m({1.5, 0.3}), 1.0);
+  map.set_presumed({});
+  EXPECT_EQ(map.state_at({1.5, 2.0}), CellState::kUnknown);
+}
+
 TEST(Costmap, BadParametersAreNamed) {
   CostmapParams p;
   ParamReader r = ParamReader::from_string("resolution_m: 0\n", "costmap.yaml");
