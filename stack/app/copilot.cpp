@@ -166,7 +166,6 @@ void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
   constexpr int kMinSeen = 5;  // of the 8 samples kFrom_m ... kSeen_m
   const Eigen::Vector2d back(-std::cos(committed_->yaw_odom_rad), -std::sin(committed_->yaw_odom_rad));
   const double half_cell = 0.5 * costmap_.params().resolution_m;
-  presumed_.clear();
   for (const double side : {-1.0, 1.0}) {  // right jamb, left jamb
     const Eigen::Vector2d hinge = committed_->centre_odom_m + 0.5 * side * committed_->width_m * along_door;
     int best_seen = 0;
@@ -185,7 +184,6 @@ void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
     const Eigen::Vector2d start = hinge + side * kHalfLeaf_m * along_door;  // outward, into the leaf
     for (double s = kFrom_m; s <= committed_->width_m + half_cell; s += half_cell) presumed_.push_back(start + s * dir);
   }
-  costmap_.set_presumed(presumed_);
 }
 
 void Copilot::plan(double t_s) {
@@ -214,17 +212,17 @@ void Copilot::plan(double t_s) {
   // The committed door's jambs, where the tracker has them, are obstacles whatever the costmap
   // kept of them: approached at an angle, a jamb's corner is seen edge-on or not at all from up
   // close, and the rays passing through the opening clear its cell (paper_00229 of seed 3: the
-  // chair's right wheel touched the near right casing it had lost). The distance field is
-  // recomputed only if that made a cell occupied.
+  // chair's right wheel touched the near right casing it had lost). They, and a leaf swung out at
+  // one (presume_leaves), are presumed occupied until the next cycle's estimate replaces them: cells
+  // set from every estimate would lay a trail of the jambs' movements (1-30 cm as the chair comes
+  // nearer), which would also look like a leaf swung out. The leaves are sought in what the
+  // sensors saw.
   const Eigen::Vector2d along_door(-std::sin(committed_->yaw_odom_rad), std::cos(committed_->yaw_odom_rad));
-  bool jamb_cell_added = false;
-  for (const double side : {-0.5, 0.5}) {
-    const Eigen::Vector2d jamb = committed_->centre_odom_m + side * committed_->width_m * along_door;
-    jamb_cell_added = jamb_cell_added || costmap_.state_at(jamb) != CellState::kOccupied;
-    costmap_.set_occupied(jamb, true);
-  }
-  if (jamb_cell_added) costmap_.refresh();
+  presumed_.clear();
+  costmap_.set_presumed(presumed_);
   if (config_.presume_leaf) presume_leaves(along_door);
+  for (const double side : {-0.5, 0.5}) presumed_.push_back(committed_->centre_odom_m + side * committed_->width_m * along_door);
+  costmap_.set_presumed(presumed_);
   // A short room or corridor beyond: the goal comes back along the normal until the footprint fits
   // there, clear of what the costmap has seen ahead of it, but no nearer the sill than
   // min_goal_past_sill_m. Only what is ahead of the footprint's front edge (a corridor's far wall),

@@ -116,7 +116,7 @@ class Copilot {
   ObstacleScan scan_;
   DoorTracker tracker_;
   RollingCostmap costmap_;
-  std::vector<Eigen::Vector2d> presumed_;  // presume_leaves(): this cycle's leaf points, reused
+  std::vector<Eigen::Vector2d> presumed_;  // this cycle's presumed jamb and leaf points (plan), reused
   DiffDriveOdometry odometry_;
   LocalPlanner planner_;
   RouteGuide guide_;
