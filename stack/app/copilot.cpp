@@ -160,7 +160,7 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
 // the next cycle's estimate replaces them: the tracked jambs move by a centimetre or two, and
 // cells kept from every estimate would thicken the leaf into the opening.
 void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
-  constexpr double kInward_rad = 0.175, kOutward_rad = 0.52, kStep_rad = 0.087;  // -10 ... 30 deg, 5 deg steps
+  constexpr double kInward_rad = 0.175, kOutward_rad = 0.52, kStep_rad = 0.0436;  // -10 ... 30 deg, 2.5 deg steps
   constexpr double kFrom_m = 0.10, kSeen_m = 0.45, kSample_m = 0.05, kNear_m = 0.08;  // a cell's centre to a leaf's faces
   constexpr double kHalfLeaf_m = 0.02;
   constexpr int kMinSeen = 5;  // of the 8 samples kFrom_m ... kSeen_m
@@ -168,18 +168,28 @@ void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
   const double half_cell = 0.5 * costmap_.params().resolution_m;
   for (const double side : {-1.0, 1.0}) {  // right jamb, left jamb
     const Eigen::Vector2d hinge = committed_->centre_odom_m + 0.5 * side * committed_->width_m * along_door;
-    int best_seen = 0;
-    double best_a = 0.0;
+    // The leaf's direction: the one along which most of the way out to the door's width lies
+    // near what was seen (ties: the nearer, summed); a leaf at all: most of the first kSeen_m.
+    int best_seen = -1, best_near = 0;
+    double best_a = 0.0, best_off = 0.0;
     for (double a = -kInward_rad; a <= kOutward_rad + 1e-9; a += kStep_rad) {
       const Eigen::Vector2d dir = Eigen::Rotation2Dd(-side * a) * back;  // a > 0 turns away from the opening
-      int seen = 0;
-      for (double s = kFrom_m; s <= kSeen_m + 1e-9; s += kSample_m) seen += costmap_.distance_m(hinge + s * dir) <= kNear_m ? 1 : 0;
-      if (seen > best_seen || (seen == best_seen && std::abs(a) < std::abs(best_a))) {
+      int seen = 0, near = 0;
+      double off = 0.0;
+      for (double s = kFrom_m; s <= committed_->width_m + 1e-9; s += kSample_m) {
+        const double d = costmap_.distance_m(hinge + s * dir);
+        seen += d <= kNear_m ? 1 : 0;
+        near += d <= kNear_m && s <= kSeen_m + 1e-9 ? 1 : 0;
+        off += std::min(d, kNear_m);
+      }
+      if (seen > best_seen || (seen == best_seen && off < best_off)) {
         best_seen = seen;
+        best_near = near;
         best_a = a;
+        best_off = off;
       }
     }
-    if (best_seen < kMinSeen) continue;
+    if (best_near < kMinSeen) continue;
     const Eigen::Vector2d dir = Eigen::Rotation2Dd(-side * best_a) * back;
     const Eigen::Vector2d start = hinge + side * kHalfLeaf_m * along_door;  // outward, into the leaf
     for (double s = kFrom_m; s <= committed_->width_m + half_cell; s += half_cell) presumed_.push_back(start + s * dir);
