@@ -80,9 +80,9 @@ class RollingCostmap {
   void update(const ObstacleScan& scan, const Transform2<frame::Odom, frame::Vehicle>& T_odom_vehicle);
   // Sets one cell directly (tests, synthetic maps); call refresh() afterwards.
   void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
-  // What the stack infers but has not seen (a leaf's unseen end): the cells under these points
-  // (odometry frame) count as occupied, in the distance field and cell_state(), until the next
-  // call replaces them. Scans neither mark nor clear them, and the cells' own states are kept.
+  // What the stack infers but has not seen (the committed door's jambs, a leaf's unseen end): the
+  // cells under these points (odometry frame) count as occupied, in the distance field and
+  // cell_state(), until the next call replaces them. Scans neither mark nor clear them, and the cells' own states are kept.
   // Refreshes the distance field if the set changed.
   void set_presumed(const std::vector<Eigen::Vector2d>& points_odom);
   void clear();
