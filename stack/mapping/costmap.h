@@ -107,7 +107,7 @@ class RollingCostmap {
   double footprint_clearance_m(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
   // Where the surfaces near the footprint placed at pose were seen: for each occupied cell whose
   // last hit (a cell set directly: where it was set) lies within within_m of the footprint polygon,
-  // that point (odometry frame). The distance field runs from cell centre to cell centre, so at
+  // that point (odometry frame); and the presumed points (set_presumed) within within_m. The distance field runs from cell centre to cell centre, so at
   // contact its clearance is several centimetres off either way, and it does not change while the
   // outline slides along a cell.
   std::vector<Eigen::Vector2d> surface_points_near(const Transform2<frame::Odom, frame::Vehicle>& pose, double within_m) const;

@@ -382,13 +382,16 @@ TEST(ClosedLoop, ALeafBesideTheGoalDoesNotBringItBackIntoAThickWall) {
 // paper_00229 of seed 3: pressed 0.5 m off the centreline, the chair turned into the door at
 // 23 deg, and its right wheel touched the near right casing: the costmap had lost that corner
 // (seen edge-on from the right, its cell cleared by the rays through the opening). The committed
-// door's jambs are obstacles whatever the costmap kept; it goes through with 7 cm to spare.
+// door's jambs are obstacles whatever the costmap kept; it goes through with 7 cm to spare, and
+// without backing off (it did back off once while the escape check took the presumed jamb for
+// its cell's stale hit).
 TEST(ClosedLoop, TheCommittedDoorsJambsAreObstaclesThoughTheCostmapLostOne) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 229);
   const EpisodeResult r = run_episode(s, chair(), calibrated());
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
   EXPECT_EQ(r.contacts, 0) << r.detail;
   EXPECT_GT(r.min_clearance_m, 0.03) << r.detail;
+  EXPECT_EQ(r.backed_off, 0) << r.detail;
 }
 
 // paper_00165 of seed 15 (the fresh 1,000-door draw of the twenty-fourth session): a leaf swung

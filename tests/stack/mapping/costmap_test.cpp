@@ -263,6 +263,29 @@ TEST(Costmap, PresumedCellsAreObstaclesUntilReplacedAndNoRayClearsThem) {
   EXPECT_EQ(map.state_at({1.5, 2.0}), CellState::kUnknown);
 }
 
+// A presumed point is a surface where it lies, not where its cell was last hit (paper_00221 of
+// seed 11: the escape check took a presumed jamb for the stale hit of a cell seen free, and the
+// chair, stopped beside the jamb, backed off).
+TEST(Costmap, APresumedPointsSurfaceIsThePointNotItsCellsLastHit) {
+  RollingCostmap map({}, chair_footprint());
+  const Eigen::Vector2d stale(1.004, 0.046), jamb(1.046, 0.004);  // one cell, [1.00, 1.05) x [0, 0.05)
+  map.set_occupied(stale, false);  // seen free, its last hit at `stale`
+  map.set_presumed({jamb});
+  const Pose at(0.475, 0.0, 0.0);  // the front edge at x = 0.97
+  auto near = map.surface_points_near(at, 0.1);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_NEAR((near[0] - jamb).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(map.footprint_distance_m(at, near), jamb.x() - 0.97, 1e-6);
+  // Seen occupied and presumed: both surfaces.
+  map.set_occupied(stale, true);
+  map.refresh();
+  near = map.surface_points_near(at, 0.1);
+  ASSERT_EQ(near.size(), 2u);
+  EXPECT_NEAR(map.footprint_distance_m(at, near), stale.x() - 0.97, 1e-6);
+  // Out of reach: neither.
+  EXPECT_TRUE(map.surface_points_near(Pose(-1.0, 0.0, 0.0), 0.1).empty());
+}
+
 TEST(Costmap, BadParametersAreNamed) {
   CostmapParams p;
   ParamReader r = ParamReader::from_string("resolution_m: 0\n", "costmap.yaml");
