@@ -156,7 +156,10 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
 // occupied cells line a direction from a jamb, between kInward_rad short of the normal's reverse
 // and kOutward_rad past it, over most of kSeen_m from the jamb, the leaf runs on along it as far as
 // the opening is wide (a double door's leaves are half as long: the chair goes round the rest),
-// half a leaf's thickness outside the jamb's line. The costmap presumes those cells occupied until
+// half a leaf's thickness outside the jamb's line. As wide as it was when the door was offered,
+// from afar with both jambs in view: up close the tracked width can grow as one jamb leaves the
+// view (paper_00185 of seed 11: 0.89 to 1.00 m), and the leaf's end would move out 11 cm, onto
+// the chair going round it. The costmap presumes those cells occupied until
 // the next cycle's estimate replaces them: the tracked jambs move by a centimetre or two, and
 // cells kept from every estimate would thicken the leaf into the opening.
 void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
@@ -192,7 +195,7 @@ void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
     if (best_near < kMinSeen) continue;
     const Eigen::Vector2d dir = Eigen::Rotation2Dd(-side * best_a) * back;
     const Eigen::Vector2d start = hinge + side * kHalfLeaf_m * along_door;  // outward, into the leaf
-    for (double s = kFrom_m; s <= committed_->width_m + half_cell; s += half_cell) presumed_.push_back(start + s * dir);
+    for (double s = kFrom_m; s <= offered_width_m_ + half_cell; s += half_cell) presumed_.push_back(start + s * dir);
   }
 }
 
@@ -207,6 +210,7 @@ void Copilot::plan(double t_s) {
     if (track && track->id == committed_->id) committed_ = *track;
   } else if (track && track->available) {
     committed_ = *track;  // the door a press would commit to
+    offered_width_m_ = track->width_m;
   } else if (!resumable_ || !committed_ ||
              (committed_->centre_odom_m - T.translation_m).norm() > config_.commit_distance_m) {
     committed_.reset();  // (a traversal that stopped leaves its door to be pressed again while it is near)

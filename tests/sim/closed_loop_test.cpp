@@ -413,6 +413,19 @@ TEST(ClosedLoop, ALeafSeenSwungOutAtItsHingeRunsOnWhereTheChairCannotSeeIt) {
   EXPECT_GE(r.backed_off, 1) << r.detail;
 }
 
+// paper_00185 of seed 11: a 0.88 m door, its leaf swung out at 108 deg from the left jamb. The
+// chair, pressed 1.8 m out, turns on the spot and goes round the leaf's end; up close the tracked
+// width grew to 1.00 m, and a leaf presumed that long ended 11 cm past the real one, on the chair:
+// it stopped, and the user backed off. The leaf is presumed as wide as the door was when offered.
+TEST(ClosedLoop, ALeafIsPresumedAsWideAsTheDoorWasWhenOffered) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 185);
+  ASSERT_EQ(s.door.swing, worlds::Swing::kOut);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_EQ(r.backed_off, 0) << r.detail;
+}
+
 // The leaf scenes of the tests here, with the stack and the user as they are: the leaf's unseen part presumed
 // changes what the chair meets at its end, and each still goes through untouched.
 TEST(ClosedLoop, ALeafSwungOutStillGoesThroughWithItsUnseenPartPresumed) {
