@@ -155,11 +155,13 @@ void Copilot::perceive(double t_s, const std::vector<const DepthImage*>& frames)
 // turned the chair in front of a leaf's end, pressed, and the stack drove the nose into it). Where
 // occupied cells line a direction from a jamb, between kInward_rad short of the normal's reverse
 // and kOutward_rad past it, over most of kSeen_m from the jamb, the leaf runs on along it as far as
-// the opening is wide (a double door's leaves are half as long: the chair goes round the rest),
-// half a leaf's thickness outside the jamb's line. As wide as it was when the door was offered,
-// from afar with both jambs in view: up close the tracked width can grow as one jamb leaves the
-// view (paper_00185 of seed 11: 0.89 to 1.00 m), and the leaf's end would move out 11 cm, onto
-// the chair going round it. The costmap presumes those cells occupied until
+// the opening is wide (a double door's leaves are half as long: there the presumed leaf runs on
+// past the real one's end, and the chair goes round it), half a leaf's thickness outside the
+// jamb's line. As wide as the door was when first offered (from where the tracker had had eight
+// consistent views of both jambs, most often 2-2.5 m out): up close the tracked width can grow
+// as one jamb leaves the view (paper_00185 of seed 11: 0.89 to 1.00 m), and the leaf's end would
+// move out 11 cm, onto the chair going round it (the search still runs to the tracked width,
+// from the tracked jambs). The costmap presumes those cells occupied until
 // the next cycle's estimate replaces them: the tracked jambs move by a centimetre or two, and
 // cells kept from every estimate would thicken the leaf into the opening.
 void Copilot::presume_leaves(const Eigen::Vector2d& along_door) {
@@ -209,8 +211,8 @@ void Copilot::plan(double t_s) {
     // Follow the tracker's refinements of the committed door while it keeps it.
     if (track && track->id == committed_->id) committed_ = *track;
   } else if (track && track->available) {
+    if (!committed_ || committed_->id != track->id) offered_width_m_ = track->width_m;  // first offered
     committed_ = *track;  // the door a press would commit to
-    offered_width_m_ = track->width_m;
   } else if (!resumable_ || !committed_ ||
              (committed_->centre_odom_m - T.translation_m).norm() > config_.commit_distance_m) {
     committed_.reset();  // (a traversal that stopped leaves its door to be pressed again while it is near)

@@ -136,7 +136,7 @@ class Copilot {
   bool traverse_pressed_{false}, tapped_{false}, pad_pressed_{false};
   double sensors_t_{-1e9}, encoders_t_{-1e9};
   std::optional<TrackedDoor> committed_;
-  double offered_width_m_{0.0};  // committed_'s width when last offered, before the press (a leaf's length)
+  double offered_width_m_{0.0};  // committed_'s width when its track was first offered (a leaf's length)
   bool resumable_{false};  // committed_ is a stopped traversal's door, offered again while it is near
   int blocked_{0};
   bool fault_{false};

@@ -416,7 +416,8 @@ TEST(ClosedLoop, ALeafSeenSwungOutAtItsHingeRunsOnWhereTheChairCannotSeeIt) {
 // paper_00185 of seed 11: a 0.88 m door, its leaf swung out at 108 deg from the left jamb. The
 // chair, pressed 1.8 m out, turns on the spot and goes round the leaf's end; up close the tracked
 // width grew to 1.00 m, and a leaf presumed that long ended 11 cm past the real one, on the chair:
-// it stopped, and the user backed off. The leaf is presumed as wide as the door was when offered.
+// it stopped, and the user backed off. The leaf is presumed as wide as the door was when first
+// offered.
 TEST(ClosedLoop, ALeafIsPresumedAsWideAsTheDoorWasWhenOffered) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 11, 185);
   ASSERT_EQ(s.door.swing, worlds::Swing::kOut);
