@@ -120,7 +120,10 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
   while (auto f = bus.receive(0.0)) {
     bus::ChairMessage m;
     if (rx_.receive(f->frame, m) != bus::DecodeError::kNone) continue;
-    if (const auto* d = std::get_if<bus::Display>(&m)) display_ = *d;
+    if (const auto* d = std::get_if<bus::Display>(&m)) {
+      display_ = *d;
+      if (d->reason == bus::StopReason::kPathBlocked && t - last_press_s_ >= user_.reaction_time_s) blocked_since_press_ = true;
+    }
   }
   const bool head_array = user_.profile == worlds::UserProfile::kHeadArray;
   const double dt = 0.01;
@@ -150,8 +153,12 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
     overrode_ = true;
   }
   if (!aided && !gave_up_ && !overrode_ && !backing_off_ && display_.reason == bus::StopReason::kPathBlocked &&
-      presses_ - presses_at_back_off_ >= 2) {
-    start_back_off(t, pose, pedestrians, false);  // stopped twice in a row with the path blocked: back off, try again
+      blocked_since_press_ && presses_ - presses_at_back_off_ >= 2) {
+    // Stopped twice in a row with the path blocked: back off, try again. (Not on the first stop's
+    // display, repeated while the second press goes round the bus: with 50 ms of CAN latency the
+    // user pressed, took that display for the answer and backed off the chair the press had set
+    // going, which ended the traversal for good: paper_00021 of faulted seed 2, 00035 of seed 5.)
+    start_back_off(t, pose, pedestrians, false);
   }
   if (aided || gave_up_ || overrode_) {
     // The aid drives (or the user has let it be).
@@ -189,6 +196,8 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
       }
       if (!head_array) {
         ++presses_;
+        blocked_since_press_ = false;
+        last_press_s_ = t;
         if (first_press_s_ < 0.0) first_press_s_ = t;
       }
     } else if (!icon || presses_ >= p_.max_presses) {
@@ -285,6 +294,8 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         pads_[0] = false;
         tap_release_s_ = -1.0;
         ++presses_;
+        blocked_since_press_ = false;
+        last_press_s_ = t;
         if (first_press_s_ < 0.0) first_press_s_ = t;
         icon_since_s_ = t + 1.0;
       }

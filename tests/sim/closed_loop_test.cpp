@@ -515,6 +515,24 @@ TEST(ClosedLoop, ATraversalForAnImpassableOpeningRunsOnForContact) {
   EXPECT_GT(r.path_length_m, 3.0) << r.detail;
 }
 
+// The faulted run's paper_00021 of seed 2 and 00035 of seed 5 (10 % depth drops, 5 % CAN drops,
+// 50 ms CAN latency): the chair stopped, path blocked; the user pressed again, and the stop's
+// display, repeated while the press went round the bus, looked like the answer to it: the user
+// backed off the chair the press had just set going. That took control back mid-traversal, which
+// leaves nothing to resume, and 0.8 m from the door no icon came back: the user gave up. A
+// display counts as the press's answer only a reaction time after it.
+TEST(ClosedLoop, UnderCanLatencyTheUserJudgesAPressByTheDisplayThatAnswersIt) {
+  for (const auto& [seed, index] : {std::pair{2, 21}, std::pair{5, 35}}) {
+    worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed), index);
+    s.faults.depth_drop_probability = 0.1;
+    s.faults.can.drop_probability = 0.05;
+    s.faults.can.latency_s = 0.05;
+    const EpisodeResult r = run_episode(s, chair(), calibrated());
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << " of seed " << seed << ": " << r.detail;
+    EXPECT_EQ(r.contacts, 0) << s.name << " of seed " << seed << ": " << r.detail;
+  }
+}
+
 TEST(ClosedLoop, SameScenarioSameEpisode) {
   worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, 3, 1);
   s.faults.can.drop_probability = 0.05;
