@@ -122,7 +122,8 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
     if (rx_.receive(f->frame, m) != bus::DecodeError::kNone) continue;
     if (const auto* d = std::get_if<bus::Display>(&m)) {
       display_ = *d;
-      if (d->reason == bus::StopReason::kPathBlocked && t - last_press_s_ >= user_.reaction_time_s) blocked_since_press_ = true;
+      if (d->state == bus::ControlState::kTraversing) answered_since_press_ = true;
+      if (d->reason == bus::StopReason::kPathBlocked && answered_since_press_) blocked_since_press_ = true;
     }
   }
   const bool head_array = user_.profile == worlds::UserProfile::kHeadArray;
@@ -196,8 +197,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
       }
       if (!head_array) {
         ++presses_;
-        blocked_since_press_ = false;
-        last_press_s_ = t;
+        answered_since_press_ = blocked_since_press_ = false;
         if (first_press_s_ < 0.0) first_press_s_ = t;
       }
     } else if (!icon || presses_ >= p_.max_presses) {
@@ -294,8 +294,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         pads_[0] = false;
         tap_release_s_ = -1.0;
         ++presses_;
-        blocked_since_press_ = false;
-        last_press_s_ = t;
+        answered_since_press_ = blocked_since_press_ = false;
         if (first_press_s_ < 0.0) first_press_s_ = t;
         icon_since_s_ = t + 1.0;
       }

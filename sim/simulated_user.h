@@ -124,11 +124,11 @@ class SimulatedUser {
   bus::FrameEncoder tx_;
   bus::FrameReceiver rx_;
   bus::Display display_{};
-  // Whether the display has shown the path blocked since the user's last press, a reaction time
-  // after it: one shown before the press (or repeated while the press goes round the bus) is not
-  // the press's answer.
+  // Whether the display has answered the user's last press (shown TRAVERSING since), and then
+  // shown the path blocked: the stop's display shown before the press, or repeated while the
+  // press goes round the bus, is not the press's answer.
+  bool answered_since_press_{false};
   bool blocked_since_press_{false};
-  double last_press_s_{-1.0};
   double heading_offset_rad_{0.0};
   double hesitate_until_s_{-1.0};
   double icon_since_s_{-1.0};

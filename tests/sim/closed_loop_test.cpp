@@ -520,7 +520,8 @@ TEST(ClosedLoop, ATraversalForAnImpassableOpeningRunsOnForContact) {
 // display, repeated while the press went round the bus, looked like the answer to it: the user
 // backed off the chair the press had just set going. That took control back mid-traversal, which
 // leaves nothing to resume, and 0.8 m from the door no icon came back: the user gave up. A
-// display counts as the press's answer only a reaction time after it.
+// path-blocked display counts as the press's answer only once the display has shown the
+// traversal the press started.
 TEST(ClosedLoop, UnderCanLatencyTheUserJudgesAPressByTheDisplayThatAnswersIt) {
   for (const auto& [seed, index] : {std::pair{2, 21}, std::pair{5, 35}}) {
     worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kPaper, static_cast<std::uint64_t>(seed), index);
@@ -531,6 +532,19 @@ TEST(ClosedLoop, UnderCanLatencyTheUserJudgesAPressByTheDisplayThatAnswersIt) {
     EXPECT_EQ(r.outcome, Outcome::kSuccess) << s.name << " of seed " << seed << ": " << r.detail;
     EXPECT_EQ(r.contacts, 0) << s.name << " of seed " << seed << ": " << r.detail;
   }
+}
+
+// hard_00093 of seed 5: every press stopped again 10 ms later, path blocked. Judged by a display
+// a reaction time after the press (this session's first version of the rule above), the user's
+// next press, due as the stop's icon came back, raced the judgement: it pressed five times and
+// gave up. A stop shown after the press's traversal is its answer: the user backs off, twice,
+// and goes through.
+TEST(ClosedLoop, AUserWhosePressesStopAtOnceBacksOffInsteadOfPressingOn) {
+  const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kHard, 5, 93);
+  const EpisodeResult r = run_episode(s, chair(), calibrated());
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.contacts, 0) << r.detail;
+  EXPECT_GE(r.backed_off, 1) << r.detail;
 }
 
 TEST(ClosedLoop, SameScenarioSameEpisode) {
