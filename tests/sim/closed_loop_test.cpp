@@ -534,10 +534,9 @@ TEST(ClosedLoop, UnderCanLatencyTheUserJudgesAPressByTheDisplayThatAnswersIt) {
   }
 }
 
-// hard_00093 of seed 5: every press stopped again 10 ms later, path blocked. Judged by a display
-// a reaction time after the press (this session's first version of the rule above), the user's
-// next press, due as the stop's icon came back, raced the judgement: it pressed five times and
-// gave up. A stop shown after the press's traversal is its answer: the user backs off, twice,
+// hard_00093 of seed 5: every press stopped again 10 ms later, path blocked. Judging a press by
+// the display a reaction time after it (a first form of the rule above), the user's next press,
+// due as the stop's icon came back, raced the judgement: it pressed five times and gave up. A stop shown after the press's traversal is its answer: the user backs off, twice,
 // and goes through.
 TEST(ClosedLoop, AUserWhosePressesStopAtOnceBacksOffInsteadOfPressingOn) {
   const worlds::Scenario s = worlds::generate_scenario(worlds::Profile::kHard, 5, 93);
