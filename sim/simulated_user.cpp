@@ -38,6 +38,12 @@ bool SimulatedUser::room_behind(const Transform2<frame::World, frame::Vehicle>& 
   return !touches_anything(pose.x() - kStep_m * c, pose.y() - kStep_m * s, pose.yaw_rad) && !someone_behind(pose, pedestrians);
 }
 
+void SimulatedUser::count_press(double t) {
+  ++presses_;
+  answered_since_press_ = blocked_since_press_ = false;  // the display has yet to answer this one
+  if (first_press_s_ < 0.0) first_press_s_ = t;
+}
+
 bool SimulatedUser::start_back_off(double t, const Transform2<frame::World, frame::Vehicle>& pose,
                                    const std::vector<Eigen::Vector2d>& pedestrians, bool then_line_up) {
   if (user_.profile == worlds::UserProfile::kHeadArray || back_offs_ >= p_.max_back_offs || !room_behind(pose, pedestrians)) {
@@ -195,11 +201,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         send_input(bus, bus::InputId::kTraverseButton, false);
         icon_since_s_ = t + 1.0;  // not again for a second
       }
-      if (!head_array) {
-        ++presses_;
-        answered_since_press_ = blocked_since_press_ = false;
-        if (first_press_s_ < 0.0) first_press_s_ = t;
-      }
+      if (!head_array) count_press(t);
     } else if (!icon || presses_ >= p_.max_presses) {
       // Drive towards the opening; stop short of the wall and wait for the icon. Lining up: drive
       // to the point on the door's normal instead, then wait again.
@@ -293,9 +295,7 @@ void SimulatedUser::on_bus_tick(double t, const Transform2<frame::World, frame::
         send_input(bus, bus::InputId::kHeadArrayBack, false);
         pads_[0] = false;
         tap_release_s_ = -1.0;
-        ++presses_;
-        answered_since_press_ = blocked_since_press_ = false;
-        if (first_press_s_ < 0.0) first_press_s_ = t;
+        count_press(t);
         icon_since_s_ = t + 1.0;
       }
       return;

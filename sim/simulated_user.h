@@ -97,6 +97,8 @@ class SimulatedUser {
   // Whether a pedestrian stands behind the chair (mirrored someone_ahead).
   bool someone_behind(const Transform2<frame::World, frame::Vehicle>& pose, const std::vector<Eigen::Vector2d>& pedestrians) const;
   // Starts backing off (false if the user may not: head array, none left, or no room behind).
+  // A press of the button (or a tap's release) counted at t_s.
+  void count_press(double t_s);
   bool start_back_off(double t_s, const Transform2<frame::World, frame::Vehicle>& pose,
                       const std::vector<Eigen::Vector2d>& pedestrians, bool then_line_up);
   // Whether one more step straight back from pose is clear of what the user sees, walls included.

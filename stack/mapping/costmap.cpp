@@ -362,7 +362,7 @@ std::vector<Eigen::Vector2d> RollingCostmap::surface_points_near(const Transform
   for (int iy = std::max(0, static_cast<int>(lo.y())); iy <= std::min(n_ - 1, static_cast<int>(hi.y())); ++iy) {
     for (int ix = std::max(0, static_cast<int>(lo.x())); ix <= std::min(n_ - 1, static_cast<int>(hi.x())); ++ix) {
       const auto i = static_cast<std::size_t>(index(ix, iy));
-      if (!seen_[i] || log_odds_[i] < params_.occupied_log_odds) continue;  // (a presumed cell's hit may be stale)
+      if (!seen_occupied(i)) continue;  // a presumed cell's own hit may be stale: its points are below
       const Eigen::Vector2d p = origin_m_ + r * (Eigen::Vector2d(ix, iy) + hit_at_[i].cast<double>());
       if (footprint_distance_vehicle_m(inv * p) < within_m) out.push_back(p);
     }

@@ -82,8 +82,8 @@ class RollingCostmap {
   void set_occupied(const Eigen::Vector2d& p_odom, bool occupied);
   // What the stack infers but has not seen (the committed door's jambs, a leaf's unseen end): the
   // cells under these points (odometry frame) count as occupied, in the distance field and
-  // cell_state(), until the next call replaces them. Scans neither mark nor clear them, and the cells' own states are kept.
-  // Refreshes the distance field if the set changed.
+  // cell_state(), until the next call replaces them. Scans neither mark nor clear them, and the
+  // cells' own states are kept. Refreshes the distance field if the set changed.
   void set_presumed(const std::vector<Eigen::Vector2d>& points_odom);
   void clear();
   // The distance field follows the cell states: recomputed when next read (the planner reads
@@ -107,9 +107,9 @@ class RollingCostmap {
   double footprint_clearance_m(const Transform2<frame::Odom, frame::Vehicle>& pose) const;
   // Where the surfaces near the footprint placed at pose were seen: for each occupied cell whose
   // last hit (a cell set directly: where it was set) lies within within_m of the footprint polygon,
-  // that point (odometry frame); and the presumed points (set_presumed) within within_m. The distance field runs from cell centre to cell centre, so at
-  // contact its clearance is several centimetres off either way, and it does not change while the
-  // outline slides along a cell.
+  // that point (odometry frame); and the presumed points (set_presumed) within within_m. The
+  // distance field runs from cell centre to cell centre, so at contact its clearance is several
+  // centimetres off either way, and it does not change while the outline slides along a cell.
   std::vector<Eigen::Vector2d> surface_points_near(const Transform2<frame::Odom, frame::Vehicle>& pose, double within_m) const;
   // The exact distance from the footprint polygon at pose to the nearest of points (odometry
   // frame), 0 if one is inside it; infinity if there are none.
@@ -134,7 +134,8 @@ class RollingCostmap {
   int index(int ix, int iy) const { return iy * n_ + ix; }
   // From the footprint polygon to q (vehicle frame): 0 inside it.
   double footprint_distance_vehicle_m(const Eigen::Vector2d& q) const;
-  bool occupied(std::size_t i) const { return presumed_[i] || (seen_[i] && log_odds_[i] >= params_.occupied_log_odds); }
+  bool seen_occupied(std::size_t i) const { return seen_[i] && log_odds_[i] >= params_.occupied_log_odds; }
+  bool occupied(std::size_t i) const { return presumed_[i] || seen_occupied(i); }
   void mark_presumed();  // presumed_ from presumed_m_ on the grid as it lies now
   bool cell_of(const Eigen::Vector2d& p, int& ix, int& iy) const;
   void trace(const RayEnd& ray);
